@@ -1,0 +1,181 @@
+//! One control step of one vehicle: cones → union → γ± → F (eqs. (21)–(29)).
+//!
+//! ```text
+//! u_i = F(γ_i^+, γ_i^-)   with u_d saturated by (28) or (42)                  (26)
+//! ```
+//! Decentralized by construction: the call sees only the own state, the own u_d and the
+//! states it senses; it keeps no state between calls except reusable buffers.
+
+use crate::cone::heading_cone;
+use crate::error::{check, Error};
+use crate::law::{control_function_piece, Piece};
+use crate::params::Params;
+use crate::state::VehicleState;
+use crate::union::{united_gammas, Gammas, TaggedArc, UnitedArc};
+
+/// The turn rate to fly and why.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Decision {
+    /// u: commanded turn rate, rad/s, in [−u_max, u_max] (eq. (2)). Positive turns left.
+    pub u: f64,
+    /// u_d after saturation by eq. (28) or (42), rad/s.
+    pub u_desired: f64,
+    /// `true` when saturation changed u_d.
+    pub desired_limited: bool,
+    /// γ± and the case that produced them.
+    pub gammas: Gammas,
+    /// Which piece of F fired.
+    pub piece: Piece,
+    /// Number of sensed vehicles already closer than their d_sep (a collision, Definition 1).
+    pub separation_violations: usize,
+}
+
+impl Decision {
+    /// γ⁺ of eq. (25) as implemented (see [`united_gammas`](crate::united_gammas)).
+    pub fn gamma_plus(&self) -> f64 {
+        self.gammas.gamma_plus
+    }
+
+    /// γ⁻ of eq. (25) as implemented.
+    pub fn gamma_minus(&self) -> f64 {
+        self.gammas.gamma_minus
+    }
+
+    /// `true` when the own heading is inside a united cone.
+    pub fn in_conflict(&self) -> bool {
+        self.gammas.in_conflict()
+    }
+
+    /// `true` when u equals the (saturated) desired control.
+    pub fn follows_desired(&self) -> bool {
+        self.piece == Piece::Desired
+    }
+}
+
+/// A sensed vehicle with the separation to keep from it (e.g. the sum of two radii).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Sensed {
+    /// Its state as sensed.
+    pub state: VehicleState,
+    /// d_sep for this pair, > 0.
+    pub d_sep: f64,
+}
+
+/// The avoidance controller of one vehicle: parameters plus reusable buffers.
+///
+/// Create one per vehicle or per thread and call [`Controller::decide`] each control step.
+/// After the first calls with the largest neighbour count, calls do not allocate.
+/// `Send + Sync`, no global state, no randomness.
+#[derive(Clone, Debug)]
+pub struct Controller {
+    params: Params,
+    cones: Vec<TaggedArc>,
+    united: Vec<UnitedArc>,
+}
+
+impl Controller {
+    /// A controller with validated parameters.
+    pub fn new(params: Params) -> Result<Self, Error> {
+        params.validate()?;
+        Ok(Controller {
+            params,
+            cones: Vec::new(),
+            united: Vec::new(),
+        })
+    }
+
+    /// The parameters in use.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// One control step against `sensed` vehicles that all use `params.d_sep`.
+    ///
+    /// Errors name the field (and the sensed vehicle's index) of any non-finite value or
+    /// negative speed; nothing is computed from bad data.
+    ///
+    /// # Runtime
+    /// O(k log k) in the number k of sensed vehicles.
+    pub fn decide(
+        &mut self,
+        own: &VehicleState,
+        u_desired: f64,
+        sensed: &[VehicleState],
+    ) -> Result<Decision, Error> {
+        let d_sep = self.params.d_sep;
+        self.decide_with(
+            own,
+            u_desired,
+            sensed.iter().map(|s| Sensed { state: *s, d_sep }),
+        )
+    }
+
+    /// One control step with a separation per sensed vehicle. Indices in the diagnostics are
+    /// positions in `sensed`.
+    pub fn decide_with<I>(
+        &mut self,
+        own: &VehicleState,
+        u_desired: f64,
+        sensed: I,
+    ) -> Result<Decision, Error>
+    where
+        I: IntoIterator<Item = Sensed>,
+    {
+        own.validate()?;
+        let (u_desired_sat, desired_limited) = self.params.saturate_desired(u_desired)?;
+        self.cones.clear();
+        let mut separation_violations = 0;
+        for (index, s) in sensed.into_iter().enumerate() {
+            s.state.validate().map_err(|e| e.for_neighbour(index))?;
+            check("d_sep", s.d_sep, |d| d > 0.0, "d_sep > 0")
+                .map_err(|e| e.for_neighbour(index))?;
+            let cone = heading_cone(own, &s.state, s.d_sep);
+            separation_violations += usize::from(cone.inside_separation);
+            self.cones.extend(cone.arcs().iter().map(|&arc| TaggedArc {
+                arc,
+                neighbour: index,
+            }));
+        }
+        let gammas = united_gammas(own.heading, &self.cones, &mut self.united);
+        let (u, piece) = control_function_piece(
+            gammas.gamma_plus,
+            gammas.gamma_minus,
+            u_desired_sat,
+            &self.params,
+        );
+        Ok(Decision {
+            u,
+            u_desired: u_desired_sat,
+            desired_limited,
+            gammas,
+            piece,
+            separation_violations,
+        })
+    }
+
+    /// The cones of the last call, one entry per arc, tagged with the sensed vehicle.
+    pub fn cones(&self) -> &[TaggedArc] {
+        &self.cones
+    }
+
+    /// The united cones of the last call, relative to the own heading then.
+    pub fn united(&self) -> &[UnitedArc] {
+        &self.united
+    }
+}
+
+/// Convenience for one-off use: γ± of `own` against `sensed` (allocates; prefer a
+/// [`Controller`] in loops).
+pub fn gammas_of(own: &VehicleState, sensed: &[Sensed]) -> Gammas {
+    let mut cones = Vec::new();
+    for (index, s) in sensed.iter().enumerate() {
+        let cone = heading_cone(own, &s.state, s.d_sep);
+        cones.extend(cone.arcs().iter().map(|&arc| TaggedArc {
+            arc,
+            neighbour: index,
+        }));
+    }
+    united_gammas(own.heading, &cones, &mut Vec::new())
+}

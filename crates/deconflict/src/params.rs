@@ -1,0 +1,111 @@
+//! Controller parameters (Sec. V's values are the defaults).
+
+use crate::error::{check, Error};
+
+/// How the desired turn rate u_d is limited before it enters the control function F.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum Saturation {
+    /// eq. (28): −u_max ≤ u_d ≤ u_max.
+    Symmetric,
+    /// eq. (42) with its ratio as a parameter: −`right_fraction`·u_max ≤ u_d ≤ u_max.
+    ///
+    /// The paper prints `right_fraction = 1/2`. Favouring left turns breaks the parallel-flight
+    /// deadlock of Sec. IV-C, at the cost of right-turn authority outside conflict.
+    /// Range: 0 ≤ `right_fraction` ≤ 1 (1 is the symmetric law).
+    Asymmetric {
+        /// Fraction of u_max allowed for desired right (clockwise) turns.
+        right_fraction: f64,
+    },
+}
+
+impl Saturation {
+    /// The paper's asymmetric variant, eq. (42): ratio 1/2.
+    pub const PAPER_ASYMMETRIC: Saturation = Saturation::Asymmetric {
+        right_fraction: 0.5,
+    };
+}
+
+/// Parameters of the avoidance law. Build with [`Params::new`] or start from
+/// [`Params::default`] (the paper's values) and call [`Params::validate`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Params {
+    /// d_sep: minimum allowed distance between centres (Definition 1), length units.
+    /// Default 2 (Sec. V). Range: > 0. Per-pair values may override it in a control call.
+    pub d_sep: f64,
+    /// u_max: turn-rate limit of eq. (2), rad/s. Default 1. Range: ≥ 0 (Theorem 1 holds for
+    /// any u_max ≥ 0; with 0 the vehicle cannot turn at all).
+    pub u_max: f64,
+    /// ε: width of the transition band of F, eq. (27), rad. Default 0.1. Range: > 0 (and in
+    /// practice well below π). Larger ε lowers the coupling gain (Sec. IV-C).
+    pub epsilon: f64,
+    /// Saturation of u_d: eq. (28) (default) or eq. (42).
+    pub saturation: Saturation,
+}
+
+impl Default for Params {
+    /// The paper's values (Sec. V): d_sep = 2, u_max = 1 rad/s, ε = 0.1 rad, eq. (28).
+    fn default() -> Self {
+        Params {
+            d_sep: 2.0,
+            u_max: 1.0,
+            epsilon: 0.1,
+            saturation: Saturation::Symmetric,
+        }
+    }
+}
+
+impl Params {
+    /// Validating constructor.
+    pub fn new(
+        d_sep: f64,
+        u_max: f64,
+        epsilon: f64,
+        saturation: Saturation,
+    ) -> Result<Self, Error> {
+        let params = Params {
+            d_sep,
+            u_max,
+            epsilon,
+            saturation,
+        };
+        params.validate()?;
+        Ok(params)
+    }
+
+    /// Checks every field: finite, d_sep > 0, u_max ≥ 0, ε > 0, 0 ≤ right_fraction ≤ 1.
+    pub fn validate(&self) -> Result<(), Error> {
+        check("d_sep", self.d_sep, |d| d > 0.0, "d_sep > 0")?;
+        check("u_max", self.u_max, |u| u >= 0.0, "u_max >= 0")?;
+        check("epsilon", self.epsilon, |e| e > 0.0, "epsilon > 0")?;
+        if let Saturation::Asymmetric { right_fraction } = self.saturation {
+            check(
+                "right_fraction",
+                right_fraction,
+                |f| (0.0..=1.0).contains(&f),
+                "0 <= right_fraction <= 1",
+            )?;
+        }
+        Ok(())
+    }
+
+    /// Lower and upper limits of the saturated u_d: eq. (28) or eq. (42).
+    pub fn desired_limits(&self) -> (f64, f64) {
+        match self.saturation {
+            Saturation::Symmetric => (-self.u_max, self.u_max),
+            Saturation::Asymmetric { right_fraction } => (-right_fraction * self.u_max, self.u_max),
+        }
+    }
+
+    /// Saturates a desired turn rate by eq. (28) or eq. (42). The returned flag says whether
+    /// the limit was active. NaN or ∞ is an error, not a limit.
+    #[doc(alias = "saturate")]
+    pub fn saturate_desired(&self, u_desired: f64) -> Result<(f64, bool), Error> {
+        check("u_desired", u_desired, |_| true, "finite")?;
+        let (lo, hi) = self.desired_limits();
+        let clamped = u_desired.clamp(lo, hi);
+        Ok((clamped, clamped != u_desired))
+    }
+}
