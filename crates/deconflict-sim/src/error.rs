@@ -1,0 +1,49 @@
+//! The simulator's error type.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong building or running a simulation.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// A value failed validation; `field` says where.
+    #[error("invalid {field}: {message}")]
+    Invalid {
+        /// The field or object, e.g. "dt" or "vehicle 3".
+        field: String,
+        /// What is wrong, with the value.
+        message: String,
+    },
+    /// A scenario or snapshot file could not be read or parsed.
+    #[error("{}: {message}", path.display())]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong (with line and field where known).
+        message: String,
+    },
+    /// Writing output failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+}
+
+impl SimError {
+    pub(crate) fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
+        SimError::Invalid {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+
+    pub(crate) fn file(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
+        SimError::File {
+            path: path.into(),
+            message: message.into(),
+        }
+    }
+}

@@ -1,0 +1,168 @@
+//! Who senses whom: everyone (the paper's assumption) or everyone within a range R, found
+//! with a uniform grid so that a step costs O(N·k) rather than O(N²).
+//!
+//! The grid is rebuilt every step by a counting sort of the vehicles into cells of side
+//! ≥ R over their bounding box: O(N), no hashing, and each query scans the 3×3 cells around
+//! the vehicle. The world sorts each neighbour list by vehicle index, so sensing through the
+//! grid with a range covering everyone is bit-identical to all-to-all.
+
+use deconflict::Vec2;
+
+/// A uniform grid over a set of points, rebuilt in place (no allocation once warmed up).
+#[derive(Clone, Debug, Default)]
+pub struct Grid {
+    cell: f64,
+    origin: Vec2,
+    nx: usize,
+    ny: usize,
+    /// Start of each cell's run in `order` (len nx·ny + 1).
+    starts: Vec<u32>,
+    /// Point indices sorted by cell, increasing index within a cell.
+    order: Vec<u32>,
+    /// Cell of each point.
+    cell_of: Vec<u32>,
+}
+
+impl Grid {
+    /// Empty grid.
+    pub fn new() -> Self {
+        Grid::default()
+    }
+
+    /// Rebuilds over `points` with cells of side at least `range` (> 0). The side grows
+    /// when the bounding box would need more than ~4 cells per point (sparse outliers),
+    /// which keeps memory O(N) and stays correct: a query only needs side ≥ range.
+    pub fn rebuild(&mut self, points: impl ExactSizeIterator<Item = Vec2> + Clone, range: f64) {
+        let n = points.len();
+        let (mut lo, mut hi) = (Vec2::new(f64::MAX, f64::MAX), Vec2::new(f64::MIN, f64::MIN));
+        for p in points.clone() {
+            lo = Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
+            hi = Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
+        }
+        if n == 0 {
+            lo = Vec2::ZERO;
+            hi = Vec2::ZERO;
+        }
+        let max_cells = 4 * n + 64;
+        let mut cell = range;
+        let (mut nx, mut ny);
+        loop {
+            nx = ((hi.x - lo.x) / cell) as usize + 1;
+            ny = ((hi.y - lo.y) / cell) as usize + 1;
+            if nx.saturating_mul(ny) <= max_cells {
+                break;
+            }
+            cell *= 2.0;
+        }
+        self.cell = cell;
+        self.origin = lo;
+        self.nx = nx;
+        self.ny = ny;
+        self.starts.clear();
+        self.starts.resize(nx * ny + 1, 0);
+        self.cell_of.clear();
+        for p in points.clone() {
+            let c = self.cell_index(p);
+            self.cell_of.push(c as u32);
+            self.starts[c + 1] += 1;
+        }
+        for c in 0..nx * ny {
+            self.starts[c + 1] += self.starts[c];
+        }
+        self.order.clear();
+        self.order.resize(n, 0);
+        // Counting sort; filling in increasing index keeps each cell's run sorted.
+        let mut fill = core::mem::take(&mut self.starts);
+        for (i, &c) in self.cell_of.iter().enumerate() {
+            let slot = &mut fill[c as usize];
+            self.order[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+        // `fill[c]` now holds the end of cell c = start of c+1; shift back.
+        for c in (1..=nx * ny).rev() {
+            fill[c] = fill[c - 1];
+        }
+        fill[0] = 0;
+        self.starts = fill;
+    }
+
+    fn cell_coords(&self, p: Vec2) -> (usize, usize) {
+        let cx = (((p.x - self.origin.x) / self.cell) as usize).min(self.nx - 1);
+        let cy = (((p.y - self.origin.y) / self.cell) as usize).min(self.ny - 1);
+        (cx, cy)
+    }
+
+    fn cell_index(&self, p: Vec2) -> usize {
+        let (cx, cy) = self.cell_coords(p);
+        cy * self.nx + cx
+    }
+
+    /// Calls `visit(j)` for every point j in the 3×3 cells around point `i` (including i
+    /// itself), cell by cell. Callers filter by distance.
+    #[inline]
+    pub fn for_each_candidate(&self, i: usize, mut visit: impl FnMut(usize)) {
+        let c = self.cell_of[i] as usize;
+        let (cx, cy) = (c % self.nx, c / self.nx);
+        for y in cy.saturating_sub(1)..=(cy + 1).min(self.ny - 1) {
+            let row = y * self.nx;
+            let x0 = row + cx.saturating_sub(1);
+            let x1 = row + (cx + 1).min(self.nx - 1);
+            // Cells x0..=x1 of one row are contiguous in `order`.
+            let (a, b) = (self.starts[x0] as usize, self.starts[x1 + 1] as usize);
+            for &j in &self.order[a..b] {
+                visit(j as usize);
+            }
+        }
+    }
+
+    /// Heap bytes held.
+    pub fn heap_bytes(&self) -> usize {
+        4 * (self.starts.capacity() + self.order.capacity() + self.cell_of.capacity())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+
+    #[test]
+    fn grid_finds_exactly_the_points_within_range() {
+        let mut rng = SplitMix64::new(7);
+        let pts: Vec<Vec2> = (0..500)
+            .map(|_| Vec2::new(rng.range(-50.0, 50.0), rng.range(-20.0, 30.0)))
+            .collect();
+        let mut grid = Grid::new();
+        for range in [0.5, 3.0, 11.0, 200.0] {
+            grid.rebuild(pts.iter().copied(), range);
+            for i in 0..pts.len() {
+                let mut found = Vec::new();
+                grid.for_each_candidate(i, |j| {
+                    if j != i && (pts[j] - pts[i]).length() < range {
+                        found.push(j)
+                    }
+                });
+                found.sort_unstable();
+                let truth: Vec<usize> = (0..pts.len())
+                    .filter(|&j| j != i && (pts[j] - pts[i]).length() < range)
+                    .collect();
+                assert_eq!(found, truth, "point {i}, range {range}");
+            }
+        }
+    }
+
+    #[test]
+    fn collinear_and_coincident_points_are_fine() {
+        let pts: Vec<Vec2> = (0..100).map(|i| Vec2::new(i as f64 * 0.1, 0.0)).collect();
+        let mut grid = Grid::new();
+        grid.rebuild(pts.iter().copied(), 1.0);
+        let mut count = 0;
+        grid.for_each_candidate(50, |_| count += 1);
+        assert!(count >= 20);
+        let same = vec![Vec2::new(1.0, 1.0); 40];
+        grid.rebuild(same.iter().copied(), 1.0);
+        let mut count = 0;
+        grid.for_each_candidate(0, |_| count += 1);
+        assert_eq!(count, 40);
+    }
+}

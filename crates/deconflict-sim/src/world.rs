@@ -1,0 +1,409 @@
+//! The n-vehicle world: decentralized sensing, one control call per vehicle, exact
+//! integration of eq. (1) under zero-order hold.
+//!
+//! Each step, every vehicle's policy sees only the states of the others at the start of the
+//! step (what it senses) — never another vehicle's decision. Commands are computed in
+//! parallel (rayon); each vehicle's result depends only on the snapshot, so the output is
+//! bit-identical whatever the number of threads.
+
+use deconflict::{Params, Sensed, VehicleState};
+use rayon::prelude::*;
+
+use crate::desired::DesiredController;
+use crate::error::SimError;
+use crate::integrate::advance;
+use crate::metrics::{Metrics, PairObservation};
+use crate::neighbours::Grid;
+use crate::policy::{fly_desired, Avoidance, Command, Deconflict, Scratch};
+
+/// One simulated vehicle.
+#[derive(Debug)]
+pub struct Vehicle {
+    /// Identifier written to output files.
+    pub id: u32,
+    /// Initial state.
+    pub start: VehicleState,
+    /// Its outer-loop controller.
+    pub desired: Box<dyn DesiredController>,
+    /// `false`: ignores the others and flies its desired control (the paper's "at worst
+    /// zero control input" vehicles, generalised to any u_d).
+    pub cooperative: bool,
+    /// Radius, units: a pair must stay `radius_i + radius_j` apart (d_sep/2 by default).
+    pub radius: f64,
+}
+
+/// Simulation settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// Controller parameters (d_sep is the default pair separation).
+    pub params: Params,
+    /// Time step Δt, s (> 0). Paper figures: 0.01.
+    pub dt: f64,
+    /// Duration, s (≥ 0).
+    pub duration: f64,
+    /// Sensing range R: `None` = everyone senses everyone (the paper).
+    pub sensing_range: Option<f64>,
+}
+
+/// What each vehicle observed and did in the current step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct VehicleStep {
+    /// The command it flies over the step.
+    pub command: Command,
+    /// Distance to the nearest sensed vehicle (∞ if none).
+    pub nearest: f64,
+    /// Index of that vehicle (`u32::MAX` if none).
+    pub nearest_index: u32,
+    /// In conflict (Definition 2) with at least one sensed vehicle.
+    pub conflicted: bool,
+    /// Number of sensed vehicles with a higher index closer than the pair's separation.
+    pub collisions_above: u32,
+}
+
+/// A running simulation.
+#[derive(Debug)]
+pub struct World {
+    settings: Settings,
+    vehicles: Vec<Vehicle>,
+    states: Vec<VehicleState>,
+    steps: Vec<VehicleStep>,
+    policy: Box<dyn Avoidance>,
+    grid: Grid,
+    step_index: usize,
+    total_steps: usize,
+    metrics: Metrics,
+    warnings: Vec<String>,
+}
+
+impl World {
+    /// A world flying the paper's law. Validates settings and every vehicle.
+    pub fn new(settings: Settings, vehicles: Vec<Vehicle>) -> Result<Self, SimError> {
+        Self::with_policy(settings, vehicles, Box::new(Deconflict))
+    }
+
+    /// A world flying `policy`.
+    pub fn with_policy(
+        settings: Settings,
+        vehicles: Vec<Vehicle>,
+        policy: Box<dyn Avoidance>,
+    ) -> Result<Self, SimError> {
+        settings
+            .params
+            .validate()
+            .map_err(|e| SimError::invalid("params", e.to_string()))?;
+        if !(settings.dt.is_finite() && settings.dt > 0.0) {
+            return Err(SimError::invalid(
+                "dt",
+                format!("{} must be finite and > 0", settings.dt),
+            ));
+        }
+        if !(settings.duration.is_finite() && settings.duration >= 0.0) {
+            return Err(SimError::invalid(
+                "duration",
+                format!("{} must be finite and >= 0", settings.duration),
+            ));
+        }
+        if let Some(r) = settings.sensing_range {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(SimError::invalid(
+                    "sensing_range",
+                    format!("{r} must be finite and > 0"),
+                ));
+            }
+        }
+        let steps_f = (settings.duration / settings.dt).round();
+        if steps_f > 1e9 {
+            return Err(SimError::invalid(
+                "duration",
+                "more than 1e9 steps".to_string(),
+            ));
+        }
+        let mut ids = std::collections::HashSet::new();
+        for v in &vehicles {
+            v.start
+                .validate()
+                .map_err(|e| SimError::invalid(format!("vehicle {}", v.id), e.to_string()))?;
+            if !(v.radius.is_finite() && v.radius > 0.0) {
+                return Err(SimError::invalid(
+                    format!("vehicle {}", v.id),
+                    format!("radius = {} must be finite and > 0", v.radius),
+                ));
+            }
+            if !ids.insert(v.id) {
+                return Err(SimError::invalid(
+                    "id",
+                    format!("duplicate vehicle id {}", v.id),
+                ));
+            }
+        }
+        let states: Vec<VehicleState> = vehicles.iter().map(|v| v.start).collect();
+        let n = vehicles.len();
+        let mut world = World {
+            settings,
+            states,
+            steps: vec![VehicleStep::default(); n],
+            policy,
+            grid: Grid::new(),
+            step_index: 0,
+            total_steps: steps_f as usize,
+            metrics: Metrics::new(n),
+            warnings: Vec::new(),
+            vehicles,
+        };
+        world.check_initial_separation();
+        Ok(world)
+    }
+
+    fn check_initial_separation(&mut self) {
+        let (close, first) = self.count_close_pairs();
+        if close > 0 {
+            let (i, j, d) = first;
+            self.warnings.push(format!(
+                "{close} pair(s) start closer than their separation (e.g. vehicles {} and {} at {d:.3}); \
+                 inside d_sep every closing heading counts as conflicting, so they turn to open the distance",
+                self.vehicles[i].id, self.vehicles[j].id
+            ));
+        }
+    }
+
+    fn count_close_pairs(&mut self) -> (usize, (usize, usize, f64)) {
+        let max_sep = self.vehicles.iter().map(|v| v.radius).fold(0.0, f64::max) * 2.0;
+        let mut count = 0;
+        let mut first = (0, 0, 0.0);
+        let n = self.states.len();
+        self.grid
+            .rebuild(self.states.iter().map(|s| s.position), max_sep.max(1e-9));
+        for i in 0..n {
+            let pi = self.states[i].position;
+            let ri = self.vehicles[i].radius;
+            let (states, vehicles) = (&self.states, &self.vehicles);
+            self.grid.for_each_candidate(i, |j| {
+                if j > i {
+                    let d = (states[j].position - pi).length();
+                    if d < ri + vehicles[j].radius {
+                        if count == 0 {
+                            first = (i, j, d);
+                        }
+                        count += 1;
+                    }
+                }
+            });
+        }
+        (count, first)
+    }
+
+    /// Warnings about the initial configuration (e.g. vehicles starting inside d_sep).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// The vehicles.
+    pub fn vehicles(&self) -> &[Vehicle] {
+        &self.vehicles
+    }
+
+    /// Current states, in vehicle order.
+    pub fn states(&self) -> &[VehicleState] {
+        &self.states
+    }
+
+    /// What each vehicle decided at the current time (valid after [`World::decide`]).
+    pub fn steps(&self) -> &[VehicleStep] {
+        &self.steps
+    }
+
+    /// Current time, s: step index × Δt (not accumulated, so it does not drift).
+    pub fn time(&self) -> f64 {
+        self.step_index as f64 * self.settings.dt
+    }
+
+    /// Index of the current step.
+    pub fn step_index(&self) -> usize {
+        self.step_index
+    }
+
+    /// Number of integration steps in the run: round(duration / Δt).
+    pub fn total_steps(&self) -> usize {
+        self.total_steps
+    }
+
+    /// The policy's name.
+    pub fn policy_name(&self) -> &'static str {
+        self.policy.name()
+    }
+
+    /// Metrics so far.
+    pub fn metrics(&self) -> &Metrics {
+        &self.metrics
+    }
+
+    /// Computes every vehicle's command from the current snapshot and records the metrics
+    /// of this instant.
+    pub fn decide(&mut self) -> Result<(), SimError> {
+        let n = self.states.len();
+        if let Some(range) = self.settings.sensing_range {
+            self.grid
+                .rebuild(self.states.iter().map(|s| s.position), range);
+        }
+        let t = self.time();
+        let dt = self.settings.dt;
+        let params = self.settings.params;
+        let range = self.settings.sensing_range;
+        let (states, vehicles, grid, policy) =
+            (&self.states, &self.vehicles, &self.grid, &*self.policy);
+        let results: Result<Vec<()>, SimError> = self
+            .steps
+            .par_iter_mut()
+            .enumerate()
+            .map_init(
+                || {
+                    (
+                        Scratch::new(params),
+                        Vec::<u32>::new(),
+                        Vec::<Sensed>::new(),
+                    )
+                },
+                |(scratch, ids, sensed), (i, out)| {
+                    let scratch = scratch
+                        .as_mut()
+                        .map_err(|e| SimError::invalid("params", e.to_string()))?;
+                    let own = &states[i];
+                    ids.clear();
+                    match range {
+                        None => ids.extend((0..n as u32).filter(|&j| j as usize != i)),
+                        Some(r) => {
+                            let r2 = r * r;
+                            grid.for_each_candidate(i, |j| {
+                                if j != i
+                                    && (states[j].position - own.position).length_squared() < r2
+                                {
+                                    ids.push(j as u32);
+                                }
+                            });
+                            ids.sort_unstable();
+                        }
+                    }
+                    sensed.clear();
+                    let ri = vehicles[i].radius;
+                    sensed.extend(ids.iter().map(|&j| Sensed {
+                        state: states[j as usize],
+                        d_sep: ri + vehicles[j as usize].radius,
+                    }));
+                    let vehicle = &vehicles[i];
+                    let u_desired = vehicle.desired.desired(own, t);
+                    if !u_desired.is_finite() {
+                        return Err(SimError::invalid(
+                            format!("vehicle {}", vehicle.id),
+                            format!(
+                                "desired controller returned u_desired = {u_desired} at t = {t}"
+                            ),
+                        ));
+                    }
+                    let mut command = policy
+                        .command(scratch, own, u_desired, sensed, dt)
+                        .map_err(|e| {
+                            SimError::invalid(format!("vehicle {}", vehicle.id), e.to_string())
+                        })?;
+                    if !vehicle.cooperative {
+                        fly_desired(&mut command, params.u_max, u_desired);
+                    }
+                    *out = observe(i, own, ids, sensed, command);
+                    Ok(())
+                },
+            )
+            .collect();
+        results?;
+        let observation = PairObservation {
+            t,
+            dt,
+            last: self.step_index == self.total_steps,
+        };
+        let (states, steps, vehicles) = (&self.states, &self.steps, &self.vehicles);
+        self.metrics.observe(
+            observation,
+            states,
+            steps,
+            |i, visit| {
+                // Rescan only vehicles that reported a collision (rare), to name the pairs.
+                let pi = states[i].position;
+                for (j, s) in states.iter().enumerate().skip(i + 1) {
+                    if (s.position - pi).length() < vehicles[i].radius + vehicles[j].radius {
+                        visit(j);
+                    }
+                }
+            },
+            |i| vehicles[i].desired.cross_track(&states[i]),
+        );
+        Ok(())
+    }
+
+    /// Flies every vehicle's command for Δt (exact arcs) and advances the clock.
+    pub fn integrate(&mut self) {
+        let dt = self.settings.dt;
+        let steps = &self.steps;
+        self.states
+            .par_iter_mut()
+            .zip(steps.par_iter())
+            .for_each(|(s, step)| *s = advance(s, step.command.u, dt));
+        self.step_index += 1;
+        let t = self.time();
+        for (v, s) in self.vehicles.iter_mut().zip(&self.states) {
+            v.desired.advance(s, t);
+        }
+    }
+
+    /// Runs to the end: decide, report the frame, integrate; `on_frame` sees every instant
+    /// t = 0, Δt, …, T (the last frame's command is computed but not flown).
+    pub fn run(
+        &mut self,
+        mut on_frame: impl FnMut(&World) -> Result<(), SimError>,
+    ) -> Result<(), SimError> {
+        loop {
+            self.decide()?;
+            on_frame(self)?;
+            if self.step_index >= self.total_steps {
+                break;
+            }
+            self.integrate();
+        }
+        self.metrics.finish(&self.vehicles, &self.states);
+        Ok(())
+    }
+}
+
+fn observe(
+    i: usize,
+    own: &VehicleState,
+    ids: &[u32],
+    sensed: &[Sensed],
+    command: Command,
+) -> VehicleStep {
+    let mut step = VehicleStep {
+        command,
+        nearest: f64::INFINITY,
+        nearest_index: u32::MAX,
+        conflicted: false,
+        collisions_above: 0,
+    };
+    for (&j, s) in ids.iter().zip(sensed) {
+        let d = (s.state.position - own.position).length();
+        if d < step.nearest {
+            step.nearest = d;
+            step.nearest_index = j;
+        }
+        if d < s.d_sep {
+            if j as usize > i {
+                step.collisions_above += 1;
+            }
+        } else if !step.conflicted {
+            let (r, v) = deconflict::relative(own, &s.state);
+            step.conflicted = deconflict::conflict_relative(r, v, s.d_sep);
+        }
+    }
+    step
+}
