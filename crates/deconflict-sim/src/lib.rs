@@ -14,6 +14,8 @@ mod metrics;
 mod neighbours;
 mod policy;
 mod rng;
+mod scenario;
+mod snapshot;
 mod world;
 
 pub use desired::{bearing, ConstantTurn, DesiredController, PathFollowing, Waypoints};
@@ -23,4 +25,6 @@ pub use metrics::{Collisions, Metrics, MinSeparation, PairObservation, VehicleMe
 pub use neighbours::Grid;
 pub use policy::{fly_desired, Avoidance, Command, Deconflict, NoAvoidance, Scratch};
 pub use rng::SplitMix64;
+pub use scenario::{policy_by_name, DesiredSpec, GeneratorSpec, Scenario, ScenarioFile};
+pub use snapshot::{parse_snapshot, read_snapshot, snapshot_vehicles, SnapshotRow};
 pub use world::{Settings, Vehicle, VehicleStep, World};

@@ -1,0 +1,816 @@
+//! Scenario files (TOML) and the generators they can use.
+//!
+//! A scenario is data: parameters, timing, and vehicles listed one by one (`[[vehicles]]`)
+//! or produced by generators (`[[generate]]`, each with a `kind`). Every number is checked
+//! while parsing, so a NaN, ∞, negative count or misspelt key is reported with the file,
+//! line and field (toml accepts `nan` and `inf`; we do not). See `scenarios/README.md`.
+
+use std::path::Path;
+
+use core::f64::consts::{PI, TAU};
+use deconflict::{Params, Saturation, Vec2, VehicleState};
+use serde::Deserialize;
+
+use crate::desired::{bearing, ConstantTurn, DesiredController, PathFollowing, Waypoints};
+use crate::error::SimError;
+use crate::policy::{Avoidance, Deconflict, NoAvoidance};
+use crate::rng::SplitMix64;
+use crate::world::{Settings, Vehicle, World};
+
+/// A finite number (rejects NaN and ±∞ at parse time).
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(try_from = "f64")]
+pub struct Finite(pub f64);
+
+impl TryFrom<f64> for Finite {
+    type Error = String;
+    fn try_from(v: f64) -> Result<Self, String> {
+        if v.is_finite() {
+            Ok(Finite(v))
+        } else {
+            Err(format!("{v} is not a finite number"))
+        }
+    }
+}
+
+/// A finite number > 0.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(try_from = "f64")]
+pub struct Positive(pub f64);
+
+impl TryFrom<f64> for Positive {
+    type Error = String;
+    fn try_from(v: f64) -> Result<Self, String> {
+        if v.is_finite() && v > 0.0 {
+            Ok(Positive(v))
+        } else {
+            Err(format!("{v} must be a finite number > 0"))
+        }
+    }
+}
+
+/// A finite number ≥ 0.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(try_from = "f64")]
+pub struct NonNegative(pub f64);
+
+impl TryFrom<f64> for NonNegative {
+    type Error = String;
+    fn try_from(v: f64) -> Result<Self, String> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(NonNegative(v))
+        } else {
+            Err(format!("{v} must be a finite number >= 0"))
+        }
+    }
+}
+
+/// A vehicle count, 1 ..= 10^7.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(try_from = "i64")]
+pub struct Count(pub usize);
+
+impl TryFrom<i64> for Count {
+    type Error = String;
+    fn try_from(v: i64) -> Result<Self, String> {
+        if (1..=10_000_000).contains(&v) {
+            Ok(Count(v as usize))
+        } else {
+            Err(format!("{v} must be a count between 1 and 10000000"))
+        }
+    }
+}
+
+/// Controller parameters as written in a file; defaults are the paper's.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParamsSpec {
+    /// d_sep, units (default 2).
+    pub d_sep: Option<Positive>,
+    /// u_max, rad/s (default 1).
+    pub u_max: Option<NonNegative>,
+    /// ε, rad (default 0.1).
+    pub epsilon: Option<Positive>,
+    /// "symmetric" (eq. (28), default) or "asymmetric" (eq. (42)).
+    pub saturation: Option<SaturationSpec>,
+    /// Ratio of eq. (42), in [0, 1] (default 0.5); only with "asymmetric".
+    pub right_fraction: Option<NonNegative>,
+}
+
+/// Saturation variant names.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SaturationSpec {
+    /// eq. (28).
+    Symmetric,
+    /// eq. (42).
+    Asymmetric,
+}
+
+/// A desired controller as written in a file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum DesiredSpec {
+    /// Path following of eq. (43) (stable form) along the initial heading line.
+    Path {
+        /// k1, units (default 1).
+        k1: Option<Positive>,
+        /// k2, 1/s (default 5).
+        k2: Option<Positive>,
+    },
+    /// Constant desired turn rate, rad/s (default 0: fly straight).
+    Constant {
+        /// u_d.
+        rate: Option<Finite>,
+    },
+    /// Seek a goal: `goal = [x, y]`, or the antipode of the start through `center` when
+    /// `goal = "antipode"` is given as `antipode = true`.
+    Goal {
+        /// Goal point.
+        goal: Option<[Finite; 2]>,
+        /// Goal = start reflected through the generator's centre (circle swaps).
+        antipode: Option<bool>,
+        /// Capture radius, units (default 1).
+        radius: Option<Positive>,
+        /// Gain, 1/s (default 1).
+        gain: Option<Positive>,
+    },
+    /// Waypoints in order.
+    Waypoints {
+        /// The points.
+        points: Vec<[Finite; 2]>,
+        /// Capture radius, units (default 1).
+        radius: Option<Positive>,
+        /// Gain, 1/s (default 1).
+        gain: Option<Positive>,
+    },
+}
+
+/// How generated vehicles are pointed.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum HeadingRule {
+    /// Toward the generator's centre (default).
+    #[default]
+    Inward,
+    /// Uniformly random.
+    Random,
+}
+
+/// One explicitly listed vehicle.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    /// x, units.
+    pub x: Finite,
+    /// y, units.
+    pub y: Finite,
+    /// Heading, rad.
+    pub heading: Finite,
+    /// Speed, units/s (default 1).
+    pub speed: Option<NonNegative>,
+    /// Radius, units (default d_sep/2).
+    pub radius: Option<Positive>,
+    /// Avoids others (default true).
+    pub cooperative: Option<bool>,
+    /// Desired controller (default: the scenario's `[desired]`).
+    pub desired: Option<DesiredSpec>,
+}
+
+/// A generator of vehicles.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum GeneratorSpec {
+    /// n vehicles evenly on a circle (Fig. 5: n = 6, radius 8, inward).
+    Circle {
+        /// Number of vehicles.
+        n: Count,
+        /// Circle radius, units.
+        radius: Positive,
+        /// Centre (default origin).
+        center: Option<[Finite; 2]>,
+        /// Angle of the first vehicle, rad (default 0).
+        phase: Option<Finite>,
+        /// Speed (default 1).
+        speed: Option<NonNegative>,
+        /// Desired controller (default: scenario's).
+        desired: Option<DesiredSpec>,
+    },
+    /// n vehicles uniformly in a disc, at least `min_spacing` apart.
+    RandomDisc {
+        /// Number of vehicles.
+        n: Count,
+        /// Disc radius, units.
+        radius: Positive,
+        /// Centre (default origin).
+        center: Option<[Finite; 2]>,
+        /// Minimum initial spacing (default d_sep).
+        min_spacing: Option<NonNegative>,
+        /// Heading rule (default inward).
+        heading: Option<HeadingRule>,
+        /// Heading jitter added to the rule, uniform ±, rad (default 0).
+        jitter: Option<NonNegative>,
+        /// Speed (default 1).
+        speed: Option<NonNegative>,
+        /// Desired controller.
+        desired: Option<DesiredSpec>,
+    },
+    /// n vehicles uniformly in a box.
+    RandomBox {
+        /// Number of vehicles.
+        n: Count,
+        /// Box width, units.
+        width: Positive,
+        /// Box height, units.
+        height: Positive,
+        /// Box centre (default origin).
+        center: Option<[Finite; 2]>,
+        /// Minimum initial spacing (default d_sep).
+        min_spacing: Option<NonNegative>,
+        /// Heading rule (default random).
+        heading: Option<HeadingRule>,
+        /// Speed (default 1).
+        speed: Option<NonNegative>,
+        /// Desired controller.
+        desired: Option<DesiredSpec>,
+    },
+    /// `count` vehicles at a given density on a square with random headings: the scale test.
+    /// Density is set by `neighbours` expected within `range` (default 10 within 10 units).
+    Density {
+        /// Number of vehicles.
+        count: Count,
+        /// Expected vehicles within `range` of each vehicle.
+        neighbours: Option<Positive>,
+        /// The range, units.
+        range: Option<Positive>,
+        /// Speed (default 1).
+        speed: Option<NonNegative>,
+        /// Desired controller.
+        desired: Option<DesiredSpec>,
+    },
+    /// `flows` streams (2 or 4) crossing at the centre, `per_flow` vehicles each.
+    CrossingFlows {
+        /// 2 (perpendicular) or 4 (from all sides).
+        flows: Count,
+        /// Vehicles per stream.
+        per_flow: Count,
+        /// Spacing along a stream, units.
+        spacing: Positive,
+        /// Distance of each stream's lead vehicle from the centre, units.
+        distance: Positive,
+        /// Speed (default 1).
+        speed: Option<NonNegative>,
+        /// Desired controller.
+        desired: Option<DesiredSpec>,
+    },
+    /// Two vehicles head-on, `separation` apart, optionally offset laterally.
+    HeadOn {
+        /// Initial distance, units.
+        separation: Positive,
+        /// Lateral offset of the second vehicle, units (default 0).
+        offset: Option<Finite>,
+        /// Speed (default 1).
+        speed: Option<NonNegative>,
+        /// Desired controller.
+        desired: Option<DesiredSpec>,
+    },
+    /// A fast vehicle overtaking a slow one on the same line.
+    Overtaking {
+        /// Initial distance, units.
+        separation: Positive,
+        /// Speed of the trailing vehicle.
+        fast_speed: NonNegative,
+        /// Speed of the leading vehicle.
+        slow_speed: NonNegative,
+        /// Lateral offset, units (default 0).
+        offset: Option<Finite>,
+        /// Desired controller.
+        desired: Option<DesiredSpec>,
+    },
+    /// n vehicles in a disc, every pair initially in conflict (Definition 2), drawn by
+    /// rejection from the seed: the paper's Fig. 7 set-up.
+    RandomConflicted {
+        /// Number of vehicles.
+        n: Count,
+        /// Disc radius, units.
+        radius: Positive,
+        /// Heading jitter around inward, ± rad (default 0.35).
+        jitter: Option<NonNegative>,
+        /// Speed (default 1).
+        speed: Option<NonNegative>,
+        /// Desired controller.
+        desired: Option<DesiredSpec>,
+    },
+}
+
+/// A scenario file, as written.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Short name.
+    pub name: Option<String>,
+    /// Duration, s (default 20).
+    pub duration: Option<NonNegative>,
+    /// Time step, s (default 0.01).
+    pub dt: Option<Positive>,
+    /// Seed for randomized generators (default 0).
+    pub seed: Option<u64>,
+    /// Sensing range, units (default: everyone senses everyone).
+    pub sensing_range: Option<Positive>,
+    /// Avoidance policy: "deconflict" (default) or "none".
+    pub policy: Option<String>,
+    /// Fraction of vehicles (chosen by the seed) that are non-cooperative (default 0).
+    pub non_cooperative_fraction: Option<NonNegative>,
+    /// Controller parameters.
+    pub params: Option<ParamsSpec>,
+    /// Default desired controller (default: path following with k1 = 1, k2 = 5).
+    pub desired: Option<DesiredSpec>,
+    /// Explicit vehicles.
+    #[serde(default)]
+    pub vehicles: Vec<VehicleSpec>,
+    /// Generators.
+    #[serde(default)]
+    pub generate: Vec<GeneratorSpec>,
+}
+
+/// A validated scenario, ready to build worlds.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// Name (file stem if not given).
+    pub name: String,
+    /// Settings.
+    pub settings: Settings,
+    /// Seed.
+    pub seed: u64,
+    /// Policy name.
+    pub policy: String,
+    file: ScenarioFile,
+}
+
+/// The avoidance policy for a name ("deconflict" or "none").
+pub fn policy_by_name(name: &str) -> Result<Box<dyn Avoidance>, SimError> {
+    match name {
+        "deconflict" => Ok(Box::new(Deconflict)),
+        "none" => Ok(Box::new(NoAvoidance)),
+        other => Err(SimError::invalid(
+            "policy",
+            format!("unknown policy {other:?} (expected \"deconflict\" or \"none\")"),
+        )),
+    }
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn load(path: &Path) -> Result<Self, SimError> {
+        let text =
+            std::fs::read_to_string(path).map_err(|e| SimError::file(path, e.to_string()))?;
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        Self::parse(&text, &stem).map_err(|e| match e {
+            SimError::File { message, .. } => SimError::file(path, message),
+            SimError::Invalid { field, message } => {
+                SimError::file(path, format!("{field}: {message}"))
+            }
+            other => other,
+        })
+    }
+
+    /// Parses scenario text; `default_name` names it if the text does not.
+    pub fn parse(text: &str, default_name: &str) -> Result<Self, SimError> {
+        let file: ScenarioFile = toml::from_str(text)
+            .map_err(|e| SimError::file("<scenario>", e.to_string().trim_end().to_string()))?;
+        let p = file.params.clone();
+        let mut params = Params::default();
+        if let Some(p) = &p {
+            if let Some(v) = p.d_sep {
+                params.d_sep = v.0;
+            }
+            if let Some(v) = p.u_max {
+                params.u_max = v.0;
+            }
+            if let Some(v) = p.epsilon {
+                params.epsilon = v.0;
+            }
+            match (p.saturation, p.right_fraction) {
+                (Some(SaturationSpec::Asymmetric), f) => {
+                    params.saturation = Saturation::Asymmetric {
+                        right_fraction: f.map_or(0.5, |f| f.0),
+                    }
+                }
+                (_, Some(_)) => {
+                    return Err(SimError::invalid(
+                        "params.right_fraction",
+                        "only meaningful with saturation = \"asymmetric\"",
+                    ))
+                }
+                _ => {}
+            }
+        }
+        params
+            .validate()
+            .map_err(|e| SimError::invalid("params", e.to_string()))?;
+        if file.vehicles.is_empty() && file.generate.is_empty() {
+            return Err(SimError::invalid(
+                "vehicles",
+                "the scenario has no [[vehicles]] and no [[generate]]",
+            ));
+        }
+        if let Some(f) = file.non_cooperative_fraction {
+            if f.0 > 1.0 {
+                return Err(SimError::invalid(
+                    "non_cooperative_fraction",
+                    format!("{} must be in [0, 1]", f.0),
+                ));
+            }
+        }
+        let policy = file.policy.clone().unwrap_or_else(|| "deconflict".into());
+        policy_by_name(&policy)?;
+        let settings = Settings {
+            params,
+            dt: file.dt.map_or(0.01, |v| v.0),
+            duration: file.duration.map_or(20.0, |v| v.0),
+            sensing_range: file.sensing_range.map(|v| v.0),
+        };
+        Ok(Scenario {
+            name: file
+                .name
+                .clone()
+                .unwrap_or_else(|| default_name.to_string()),
+            settings,
+            seed: file.seed.unwrap_or(0),
+            policy,
+            file,
+        })
+    }
+
+    /// Generates the vehicles (deterministic in the seed).
+    pub fn vehicles(&self) -> Result<Vec<Vehicle>, SimError> {
+        let d_sep = self.settings.params.d_sep;
+        let default_desired = self
+            .file
+            .desired
+            .clone()
+            .unwrap_or(DesiredSpec::Path { k1: None, k2: None });
+        let mut rng = SplitMix64::new(self.seed);
+        let mut out: Vec<Vehicle> = Vec::new();
+        let push =
+            |out: &mut Vec<Vehicle>, start: VehicleState, desired: &DesiredSpec, center: Vec2| {
+                let id = out.len() as u32;
+                out.push(Vehicle {
+                    id,
+                    start,
+                    desired: build_desired(desired, &start, center),
+                    cooperative: true,
+                    radius: d_sep / 2.0,
+                });
+            };
+        for (k, v) in self.file.vehicles.iter().enumerate() {
+            let start = VehicleState::new(v.x.0, v.y.0, v.heading.0, v.speed.map_or(1.0, |s| s.0))
+                .map_err(|e| SimError::invalid(format!("vehicles[{k}]"), e.to_string()))?;
+            push(
+                &mut out,
+                start,
+                v.desired.as_ref().unwrap_or(&default_desired),
+                Vec2::ZERO,
+            );
+            let last = out.last_mut().expect("just pushed");
+            last.cooperative = v.cooperative.unwrap_or(true);
+            if let Some(r) = v.radius {
+                last.radius = r.0;
+            }
+        }
+        for (k, g) in self.file.generate.iter().enumerate() {
+            let field = format!("generate[{k}]");
+            generate(
+                g,
+                &field,
+                d_sep,
+                &mut rng,
+                &default_desired,
+                &mut |start, desired, center| push(&mut out, start, desired, center),
+            )?;
+        }
+        if let Some(f) = self.file.non_cooperative_fraction {
+            let mut picker = SplitMix64::new(self.seed ^ 0x6e6f_6e63_6f6f_70);
+            for v in out.iter_mut() {
+                if picker.unit() < f.0 {
+                    v.cooperative = false;
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// A world for this scenario.
+    pub fn world(&self) -> Result<World, SimError> {
+        World::with_policy(
+            self.settings,
+            self.vehicles()?,
+            policy_by_name(&self.policy)?,
+        )
+    }
+}
+
+fn build_desired(
+    spec: &DesiredSpec,
+    start: &VehicleState,
+    center: Vec2,
+) -> Box<dyn DesiredController> {
+    match spec {
+        DesiredSpec::Path { k1, k2 } => Box::new(PathFollowing {
+            origin: start.position,
+            heading: start.heading,
+            k1: k1.map_or(1.0, |v| v.0),
+            k2: k2.map_or(5.0, |v| v.0),
+        }),
+        DesiredSpec::Constant { rate } => Box::new(ConstantTurn {
+            rate: rate.map_or(0.0, |v| v.0),
+        }),
+        DesiredSpec::Goal {
+            goal,
+            antipode,
+            radius,
+            gain,
+        } => {
+            let point = match (goal, antipode) {
+                (Some([x, y]), _) => Vec2::new(x.0, y.0),
+                (None, Some(true)) => center * 2.0 - start.position,
+                _ => start.position + Vec2::from_angle(start.heading) * 1e6,
+            };
+            Box::new(Waypoints::new(
+                vec![point],
+                radius.map_or(1.0, |v| v.0),
+                gain.map_or(1.0, |v| v.0),
+            ))
+        }
+        DesiredSpec::Waypoints {
+            points,
+            radius,
+            gain,
+        } => Box::new(Waypoints::new(
+            points.iter().map(|[x, y]| Vec2::new(x.0, y.0)).collect(),
+            radius.map_or(1.0, |v| v.0),
+            gain.map_or(1.0, |v| v.0),
+        )),
+    }
+}
+
+fn center_of(c: &Option<[Finite; 2]>) -> Vec2 {
+    c.map_or(Vec2::ZERO, |[x, y]| Vec2::new(x.0, y.0))
+}
+
+fn state(p: Vec2, heading: f64, speed: f64, field: &str) -> Result<VehicleState, SimError> {
+    VehicleState::new(p.x, p.y, heading, speed).map_err(|e| SimError::invalid(field, e.to_string()))
+}
+
+/// Rejection sampling of `n` points at least `spacing` apart; errors after many misses.
+fn spaced_points(
+    n: usize,
+    spacing: f64,
+    rng: &mut SplitMix64,
+    field: &str,
+    mut sample: impl FnMut(&mut SplitMix64) -> Vec2,
+) -> Result<Vec<Vec2>, SimError> {
+    let mut pts: Vec<Vec2> = Vec::with_capacity(n);
+    let mut misses = 0usize;
+    // O(n²) check: fine for the hundreds of vehicles these generators are for; the
+    // `density` generator (no spacing) serves huge n.
+    while pts.len() < n {
+        let p = sample(rng);
+        if spacing == 0.0 || pts.iter().all(|q| (*q - p).length() >= spacing) {
+            pts.push(p);
+            misses = 0;
+        } else {
+            misses += 1;
+            if misses > 100_000 {
+                return Err(SimError::invalid(
+                    field,
+                    format!("cannot place {n} vehicles {spacing} apart: the area is too small"),
+                ));
+            }
+        }
+    }
+    Ok(pts)
+}
+
+fn generate(
+    g: &GeneratorSpec,
+    field: &str,
+    d_sep: f64,
+    rng: &mut SplitMix64,
+    default_desired: &DesiredSpec,
+    push: &mut dyn FnMut(VehicleState, &DesiredSpec, Vec2),
+) -> Result<(), SimError> {
+    let pick = |d: &Option<DesiredSpec>| d.clone().unwrap_or_else(|| default_desired.clone());
+    match g {
+        GeneratorSpec::Circle {
+            n,
+            radius,
+            center,
+            phase,
+            speed,
+            desired,
+        } => {
+            let c = center_of(center);
+            let desired = pick(desired);
+            for k in 0..n.0 {
+                let a = phase.map_or(0.0, |p| p.0) + k as f64 * TAU / n.0 as f64;
+                let p = c + Vec2::from_angle(a) * radius.0;
+                push(
+                    state(p, a + PI, speed.map_or(1.0, |s| s.0), field)?,
+                    &desired,
+                    c,
+                );
+            }
+        }
+        GeneratorSpec::RandomDisc {
+            n,
+            radius,
+            center,
+            min_spacing,
+            heading,
+            jitter,
+            speed,
+            desired,
+        } => {
+            let c = center_of(center);
+            let r = radius.0;
+            let pts = spaced_points(n.0, min_spacing.map_or(d_sep, |s| s.0), rng, field, |rng| {
+                let rad = r * rng.unit().sqrt();
+                c + Vec2::from_angle(rng.range(0.0, TAU)) * rad
+            })?;
+            let desired = pick(desired);
+            for p in pts {
+                let h = heading_by(heading.unwrap_or_default(), p, c, rng)
+                    + jitter.map_or(0.0, |j| rng.range(-j.0, j.0));
+                push(state(p, h, speed.map_or(1.0, |s| s.0), field)?, &desired, c);
+            }
+        }
+        GeneratorSpec::RandomBox {
+            n,
+            width,
+            height,
+            center,
+            min_spacing,
+            heading,
+            speed,
+            desired,
+        } => {
+            let c = center_of(center);
+            let (w, h) = (width.0, height.0);
+            let pts = spaced_points(n.0, min_spacing.map_or(d_sep, |s| s.0), rng, field, |rng| {
+                c + Vec2::new(rng.range(-w / 2.0, w / 2.0), rng.range(-h / 2.0, h / 2.0))
+            })?;
+            let desired = pick(desired);
+            for p in pts {
+                let hd = heading_by(heading.unwrap_or(HeadingRule::Random), p, c, rng);
+                push(
+                    state(p, hd, speed.map_or(1.0, |s| s.0), field)?,
+                    &desired,
+                    c,
+                );
+            }
+        }
+        GeneratorSpec::Density {
+            count,
+            neighbours,
+            range,
+            speed,
+            desired,
+        } => {
+            // Expected neighbours k within range R: density ρ = k / (π R²); side² = N / ρ.
+            let k = neighbours.map_or(10.0, |v| v.0);
+            let r = range.map_or(10.0, |v| v.0);
+            let side = (count.0 as f64 * PI * r * r / k).sqrt();
+            let desired = pick(desired);
+            for _ in 0..count.0 {
+                let p = Vec2::new(rng.range(0.0, side), rng.range(0.0, side));
+                let h = rng.range(0.0, TAU);
+                push(
+                    state(p, h, speed.map_or(1.0, |s| s.0), field)?,
+                    &desired,
+                    Vec2::new(side / 2.0, side / 2.0),
+                );
+            }
+        }
+        GeneratorSpec::CrossingFlows {
+            flows,
+            per_flow,
+            spacing,
+            distance,
+            speed,
+            desired,
+        } => {
+            if flows.0 != 2 && flows.0 != 4 {
+                return Err(SimError::invalid(
+                    format!("{field}.flows"),
+                    format!("{} must be 2 or 4", flows.0),
+                ));
+            }
+            let desired = pick(desired);
+            let step = TAU / flows.0 as f64 * if flows.0 == 2 { 0.5 } else { 1.0 };
+            for f in 0..flows.0 {
+                let from = f as f64 * step;
+                let dir = Vec2::from_angle(from);
+                for k in 0..per_flow.0 {
+                    let p = dir * (distance.0 + k as f64 * spacing.0);
+                    push(
+                        state(p, from + PI, speed.map_or(1.0, |s| s.0), field)?,
+                        &desired,
+                        Vec2::ZERO,
+                    );
+                }
+            }
+        }
+        GeneratorSpec::HeadOn {
+            separation,
+            offset,
+            speed,
+            desired,
+        } => {
+            let desired = pick(desired);
+            let v = speed.map_or(1.0, |s| s.0);
+            let half = separation.0 / 2.0;
+            let off = offset.map_or(0.0, |o| o.0);
+            push(
+                state(Vec2::new(-half, 0.0), 0.0, v, field)?,
+                &desired,
+                Vec2::ZERO,
+            );
+            push(
+                state(Vec2::new(half, off), PI, v, field)?,
+                &desired,
+                Vec2::ZERO,
+            );
+        }
+        GeneratorSpec::Overtaking {
+            separation,
+            fast_speed,
+            slow_speed,
+            offset,
+            desired,
+        } => {
+            let desired = pick(desired);
+            let off = offset.map_or(0.0, |o| o.0);
+            push(
+                state(Vec2::new(0.0, 0.0), 0.0, fast_speed.0, field)?,
+                &desired,
+                Vec2::ZERO,
+            );
+            push(
+                state(Vec2::new(separation.0, off), 0.0, slow_speed.0, field)?,
+                &desired,
+                Vec2::ZERO,
+            );
+        }
+        GeneratorSpec::RandomConflicted {
+            n,
+            radius,
+            jitter,
+            speed,
+            desired,
+        } => {
+            let desired = pick(desired);
+            let v = speed.map_or(1.0, |s| s.0);
+            let j = jitter.map_or(0.35, |j| j.0);
+            for attempt in 0..200_000 {
+                let mut states = Vec::with_capacity(n.0);
+                for _ in 0..n.0 {
+                    let rad = radius.0 * (0.5 + 0.5 * rng.unit());
+                    let p = Vec2::from_angle(rng.range(0.0, TAU)) * rad;
+                    let h = bearing(p, Vec2::ZERO) + rng.range(-j, j);
+                    states.push(state(p, h, v, field)?);
+                }
+                let ok = (0..n.0).all(|a| {
+                    (a + 1..n.0).all(|b| deconflict::is_conflict(&states[a], &states[b], d_sep))
+                });
+                if ok {
+                    for s in states {
+                        push(s, &desired, Vec2::ZERO);
+                    }
+                    return Ok(());
+                }
+                if attempt == 199_999 {
+                    break;
+                }
+            }
+            return Err(SimError::invalid(
+                field,
+                format!(
+                    "no draw put all {} vehicles in mutual conflict; lower n or raise radius",
+                    n.0
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn heading_by(rule: HeadingRule, p: Vec2, center: Vec2, rng: &mut SplitMix64) -> f64 {
+    match rule {
+        HeadingRule::Inward => bearing(p, center),
+        HeadingRule::Random => rng.range(0.0, TAU),
+    }
+}
