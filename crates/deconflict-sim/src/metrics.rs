@@ -95,6 +95,7 @@ pub struct Metrics {
     colliding_now: BTreeSet<(u32, u32)>,
     colliding_next: BTreeSet<(u32, u32)>,
     first_conflict_free_time: Option<f64>,
+    relapses: usize,
     flown_time: f64,
     per_vehicle: Vec<Accumulator>,
     results: Vec<VehicleMetrics>,
@@ -144,8 +145,10 @@ impl Metrics {
                 });
             }
         }
-        if !any_conflict && !any_collision && self.first_conflict_free_time.is_none() {
-            self.first_conflict_free_time = Some(at.t);
+        if !any_conflict && !any_collision {
+            self.first_conflict_free_time.get_or_insert(at.t);
+        } else if self.first_conflict_free_time.is_some() {
+            self.relapses += 1;
         }
         self.colliding_next.clear();
         if any_collision {
@@ -253,6 +256,18 @@ impl Metrics {
     /// First instant with no conflict and no collision among sensing pairs.
     pub fn first_conflict_free_time(&self) -> Option<f64> {
         self.first_conflict_free_time
+    }
+
+    /// Instants after the first conflict-free one at which some pair was in conflict or
+    /// collision again. Theorem 1 says 0 in continuous time; a time-stepped run may show a
+    /// few where a cone edge is crossed within one step.
+    pub fn relapses(&self) -> usize {
+        self.relapses
+    }
+
+    /// Flown time, s.
+    pub fn flown_time(&self) -> f64 {
+        self.flown_time
     }
 
     /// Per-vehicle metrics (filled when the run finishes).
