@@ -493,7 +493,7 @@ impl Scenario {
             )?;
         }
         if let Some(f) = self.file.non_cooperative_fraction {
-            let mut picker = SplitMix64::new(self.seed ^ 0x6e6f_6e63_6f6f_70);
+            let mut picker = SplitMix64::new(self.seed ^ 0x006e_6f6e_636f_6f70);
             for v in out.iter_mut() {
                 if picker.unit() < f.0 {
                     v.cooperative = false;

@@ -73,6 +73,102 @@ pub struct World {
     total_steps: usize,
     metrics: Metrics,
     warnings: Vec<String>,
+    workers: Vec<Worker>,
+}
+
+/// Vehicles per parallel work item. Each item keeps its own [`Worker`] across steps, so
+/// buffers stop growing after the first steps (no allocation per step in steady state).
+const CHUNK: usize = 512;
+
+/// Reusable buffers of one work item.
+#[derive(Debug)]
+struct Worker {
+    scratch: Scratch,
+    ids: Vec<u32>,
+    sensed: Vec<Sensed>,
+}
+
+impl Worker {
+    fn new(params: Params) -> Result<Self, SimError> {
+        Ok(Worker {
+            scratch: Scratch::new(params)
+                .map_err(|e| SimError::invalid("params", e.to_string()))?,
+            ids: Vec::new(),
+            sensed: Vec::new(),
+        })
+    }
+}
+
+/// The read-only snapshot every vehicle decides from.
+struct StepContext<'a> {
+    states: &'a [VehicleState],
+    vehicles: &'a [Vehicle],
+    grid: &'a Grid,
+    policy: &'a dyn Avoidance,
+    range: Option<f64>,
+    params: Params,
+    t: f64,
+    dt: f64,
+}
+
+impl StepContext<'_> {
+    fn decide_chunk(
+        &self,
+        first: usize,
+        out: &mut [VehicleStep],
+        worker: &mut Worker,
+    ) -> Result<(), SimError> {
+        for (k, slot) in out.iter_mut().enumerate() {
+            *slot = self.decide_one(first + k, worker)?;
+        }
+        Ok(())
+    }
+
+    /// What vehicle `i` senses, wants and flies.
+    fn decide_one(&self, i: usize, w: &mut Worker) -> Result<VehicleStep, SimError> {
+        let (states, vehicles) = (self.states, self.vehicles);
+        let own = &states[i];
+        w.ids.clear();
+        match self.range {
+            None => w
+                .ids
+                .extend((0..states.len() as u32).filter(|&j| j as usize != i)),
+            Some(r) => {
+                let r2 = r * r;
+                let ids = &mut w.ids;
+                self.grid.for_each_candidate(i, |j| {
+                    if j != i && (states[j].position - own.position).length_squared() < r2 {
+                        ids.push(j as u32);
+                    }
+                });
+                // Index order, as in all-to-all mode: identical inputs give identical bits.
+                ids.sort_unstable();
+            }
+        }
+        w.sensed.clear();
+        let ri = vehicles[i].radius;
+        w.sensed.extend(w.ids.iter().map(|&j| Sensed {
+            state: states[j as usize],
+            d_sep: ri + vehicles[j as usize].radius,
+        }));
+        let vehicle = &vehicles[i];
+        let t = self.t;
+        let u_desired = vehicle.desired.desired(own, t);
+        if !u_desired.is_finite() {
+            return Err(SimError::invalid(
+                format!("vehicle {}", vehicle.id),
+                format!("desired controller returned u_desired = {u_desired} at t = {t}"),
+            ));
+        }
+        let mut command = self
+            .policy
+            .command(&mut w.scratch, own, u_desired, &w.sensed, self.dt)
+            .map_err(|e| SimError::invalid(format!("vehicle {}", vehicle.id), e.to_string()))?;
+        if !vehicle.cooperative {
+            fly_desired(&mut command, self.params.u_max, u_desired);
+        }
+        Ok(observe(i, own, &w.ids, &w.sensed, command))
+    }
 }
 
 impl World {
@@ -148,6 +244,7 @@ impl World {
             total_steps: steps_f as usize,
             metrics: Metrics::new(n),
             warnings: Vec::new(),
+            workers: Vec::new(),
             vehicles,
         };
         world.check_initial_separation();
@@ -253,71 +350,29 @@ impl World {
         let t = self.time();
         let dt = self.settings.dt;
         let params = self.settings.params;
-        let range = self.settings.sensing_range;
-        let (states, vehicles, grid, policy) =
-            (&self.states, &self.vehicles, &self.grid, &*self.policy);
-        let results: Result<Vec<()>, SimError> = self
-            .steps
-            .par_iter_mut()
-            .enumerate()
-            .map_init(
-                || {
-                    (
-                        Scratch::new(params),
-                        Vec::<u32>::new(),
-                        Vec::<Sensed>::new(),
-                    )
-                },
-                |(scratch, ids, sensed), (i, out)| {
-                    let scratch = scratch
-                        .as_mut()
-                        .map_err(|e| SimError::invalid("params", e.to_string()))?;
-                    let own = &states[i];
-                    ids.clear();
-                    match range {
-                        None => ids.extend((0..n as u32).filter(|&j| j as usize != i)),
-                        Some(r) => {
-                            let r2 = r * r;
-                            grid.for_each_candidate(i, |j| {
-                                if j != i
-                                    && (states[j].position - own.position).length_squared() < r2
-                                {
-                                    ids.push(j as u32);
-                                }
-                            });
-                            ids.sort_unstable();
-                        }
-                    }
-                    sensed.clear();
-                    let ri = vehicles[i].radius;
-                    sensed.extend(ids.iter().map(|&j| Sensed {
-                        state: states[j as usize],
-                        d_sep: ri + vehicles[j as usize].radius,
-                    }));
-                    let vehicle = &vehicles[i];
-                    let u_desired = vehicle.desired.desired(own, t);
-                    if !u_desired.is_finite() {
-                        return Err(SimError::invalid(
-                            format!("vehicle {}", vehicle.id),
-                            format!(
-                                "desired controller returned u_desired = {u_desired} at t = {t}"
-                            ),
-                        ));
-                    }
-                    let mut command = policy
-                        .command(scratch, own, u_desired, sensed, dt)
-                        .map_err(|e| {
-                            SimError::invalid(format!("vehicle {}", vehicle.id), e.to_string())
-                        })?;
-                    if !vehicle.cooperative {
-                        fly_desired(&mut command, params.u_max, u_desired);
-                    }
-                    *out = observe(i, own, ids, sensed, command);
-                    Ok(())
-                },
-            )
-            .collect();
-        results?;
+        let ctx = StepContext {
+            states: &self.states,
+            vehicles: &self.vehicles,
+            grid: &self.grid,
+            policy: &*self.policy,
+            range: self.settings.sensing_range,
+            params,
+            t,
+            dt,
+        };
+        let chunks = n.div_ceil(CHUNK).max(1);
+        while self.workers.len() < chunks {
+            self.workers.push(Worker::new(params)?);
+        }
+        if chunks == 1 {
+            ctx.decide_chunk(0, &mut self.steps, &mut self.workers[0])?;
+        } else {
+            self.steps
+                .par_chunks_mut(CHUNK)
+                .zip(self.workers.par_iter_mut())
+                .enumerate()
+                .try_for_each(|(c, (out, worker))| ctx.decide_chunk(c * CHUNK, out, worker))?;
+        }
         let observation = PairObservation {
             t,
             dt,
@@ -345,11 +400,19 @@ impl World {
     /// Flies every vehicle's command for Δt (exact arcs) and advances the clock.
     pub fn integrate(&mut self) {
         let dt = self.settings.dt;
-        let steps = &self.steps;
-        self.states
-            .par_iter_mut()
-            .zip(steps.par_iter())
-            .for_each(|(s, step)| *s = advance(s, step.command.u, dt));
+        let fly = |(states, steps): (&mut [VehicleState], &[VehicleStep])| {
+            for (s, step) in states.iter_mut().zip(steps) {
+                *s = advance(s, step.command.u, dt);
+            }
+        };
+        if self.states.len() <= CHUNK {
+            fly((&mut self.states, &self.steps));
+        } else {
+            self.states
+                .par_chunks_mut(CHUNK)
+                .zip(self.steps.par_chunks(CHUNK))
+                .for_each(fly);
+        }
         self.step_index += 1;
         let t = self.time();
         for (v, s) in self.vehicles.iter_mut().zip(&self.states) {

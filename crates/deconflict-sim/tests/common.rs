@@ -1,0 +1,45 @@
+use deconflict::{Params, VehicleState};
+use deconflict_sim::{DesiredController, Scenario, Settings, Vehicle, World};
+
+pub fn scenario(name: &str) -> Scenario {
+    let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    Scenario::load(path.as_ref()).expect("scenario loads")
+}
+
+pub fn vehicle(id: u32, start: VehicleState, desired: Box<dyn DesiredController>) -> Vehicle {
+    Vehicle {
+        id,
+        start,
+        desired,
+        cooperative: true,
+        radius: 1.0,
+    }
+}
+
+pub fn paper_settings(duration: f64) -> Settings {
+    Settings {
+        params: Params::default(),
+        dt: 0.01,
+        duration,
+        sensing_range: None,
+    }
+}
+
+/// Every state of every instant, as raw bits, for exact comparisons.
+pub fn trace(world: &mut World) -> Vec<[u64; 4]> {
+    let mut out = Vec::new();
+    world
+        .run(|w| {
+            for (s, step) in w.states().iter().zip(w.steps()) {
+                out.push([
+                    s.position.x.to_bits(),
+                    s.position.y.to_bits(),
+                    s.heading.to_bits(),
+                    step.command.u.to_bits(),
+                ]);
+            }
+            Ok(())
+        })
+        .expect("run");
+    out
+}

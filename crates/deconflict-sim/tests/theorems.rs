@@ -1,0 +1,107 @@
+//! Theorems 1 and 2 as properties of whole runs (separation checked at every step).
+
+use core::f64::consts::{PI, TAU};
+
+use deconflict::{is_conflict, theorem2_min_separation, Vec2, VehicleState};
+use deconflict_sim::{SplitMix64, Waypoints, World};
+
+use crate::common::{paper_settings, vehicle};
+
+fn head_on_min_distance(separation: f64) -> f64 {
+    let a = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
+    let b = VehicleState::new(separation, 0.0, PI, 1.0).unwrap();
+    let vehicles = vec![
+        vehicle(0, a, Box::new(deconflict_sim::PathFollowing::paper(&a))),
+        vehicle(1, b, Box::new(deconflict_sim::PathFollowing::paper(&b))),
+    ];
+    let mut world = World::new(paper_settings(15.0), vehicles).unwrap();
+    let mut closest = f64::INFINITY;
+    world
+        .run(|w| {
+            closest = closest.min(w.steps()[0].nearest);
+            Ok(())
+        })
+        .unwrap();
+    closest
+}
+
+#[test]
+fn theorem2_bound_is_sufficient_and_tight() {
+    let d_min = theorem2_min_separation(1.0, 1.0, 2.0).unwrap();
+    let outside = head_on_min_distance(1.01 * d_min);
+    assert!(outside >= 2.0, "started at 1.01 d_min, came to {outside}");
+    let inside = head_on_min_distance(0.99 * d_min);
+    assert!(
+        inside < 2.0,
+        "started at 0.99 d_min, stayed {inside} apart: bound not tight"
+    );
+}
+
+/// A conflict-free start of `n` vehicles in a disc, drawn by rejection: positions at least
+/// 1.2 d_sep apart, then headings one vehicle at a time until no pair is in conflict.
+fn conflict_free_start(rng: &mut SplitMix64, n: usize, radius: f64) -> Option<Vec<VehicleState>> {
+    let mut states: Vec<VehicleState> = Vec::new();
+    'vehicle: for _ in 0..n {
+        for _ in 0..2000 {
+            let p = Vec2::from_angle(rng.range(0.0, TAU)) * (radius * rng.unit().sqrt());
+            if states.iter().any(|s| (s.position - p).length() < 2.4) {
+                continue;
+            }
+            let cand = VehicleState::new(p.x, p.y, rng.range(0.0, TAU), 1.0).unwrap();
+            if states.iter().all(|s| !is_conflict(&cand, s, 2.0)) {
+                states.push(cand);
+                continue 'vehicle;
+            }
+        }
+        return None;
+    }
+    Some(states)
+}
+
+fn theorem1_campaign(runs: usize, seed: u64, duration: f64) {
+    let mut rng = SplitMix64::new(seed);
+    let mut done = 0;
+    while done < runs {
+        let n = 2 + (rng.next_u64() % 11) as usize;
+        let Some(states) = conflict_free_start(&mut rng, n, 4.0 + 1.5 * n as f64) else {
+            continue;
+        };
+        // Desires that pull everyone together: seek the point opposite the start through
+        // the centre, so every path crosses the middle.
+        let vehicles = states
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let goal = -s.position;
+                vehicle(i as u32, *s, Box::new(Waypoints::new(vec![goal], 0.5, 1.0)))
+            })
+            .collect();
+        let mut world = World::new(paper_settings(duration), vehicles).unwrap();
+        let mut closest = f64::INFINITY;
+        world
+            .run(|w| {
+                for st in w.steps() {
+                    closest = closest.min(st.nearest);
+                }
+                Ok(())
+            })
+            .unwrap();
+        assert!(
+            closest >= 2.0,
+            "run {done} (seed {seed}, n = {n}): closest approach {closest} < d_sep from a conflict-free start"
+        );
+        assert!(world.metrics().collisions().pairs.is_empty());
+        done += 1;
+    }
+}
+
+#[test]
+fn theorem1_no_collision_from_200_conflict_free_starts() {
+    theorem1_campaign(200, 0x7431, 30.0);
+}
+
+#[test]
+#[ignore = "large campaign: cargo test -p deconflict-sim --release -- --ignored"]
+fn theorem1_no_collision_from_5000_conflict_free_starts() {
+    theorem1_campaign(5000, 0x7432, 30.0);
+}
