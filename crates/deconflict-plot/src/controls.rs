@@ -1,0 +1,117 @@
+//! Fig. 6 / Fig. 8 of the paper: flown turn rate `u` (solid) and desired turn rate `u_d`
+//! (dashed) against time, one colour per vehicle.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+
+use crate::error::{InputError, PlotError};
+use crate::geom::clip_y;
+use crate::legend::{self, Entry, Key};
+use crate::render::{render, AreaResult, Scene};
+use crate::style::{chart_builder, colour, mesh, page, INK, REFERENCE};
+use crate::validate;
+use crate::ControlsFigure;
+
+/// Draws each vehicle's flown turn rate `u` (solid) and desired turn rate `u_desired` (dashed)
+/// against time (the paper's Fig. 6 and Fig. 8) to `stem.svg` and `stem.png`.
+///
+/// Reads each track's `t`, `u`, `u_desired` (equal lengths, at least one sample, all finite, `t`
+/// non-decreasing); `x`, `y`, `heading` and `desired_path` are ignored. The y range is
+/// `[-1.1 u_max, 1.1 u_max]` with thin reference lines at `±u_max`; parts of a curve outside it
+/// (an unsaturated desired control can be large) are cut at the frame, not flattened onto it.
+/// `u_max` must be finite and `> 0`. The x range spans all tracks' times.
+pub fn draw_controls(fig: &ControlsFigure, stem: &Path) -> Result<(), PlotError> {
+    validate_fig(fig).map_err(|e| e.at(stem))?;
+    render(fig, stem)
+}
+
+fn validate_fig(fig: &ControlsFigure) -> Result<(), InputError> {
+    validate::tracks_non_empty(fig.tracks)?;
+    for (i, track) in fig.tracks.iter().enumerate() {
+        validate::controls_track(i, track)?;
+    }
+    validate::positive("u_max", fig.u_max)
+}
+
+impl Scene for ControlsFigure<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> AreaResult<DB> {
+        let (area, legend_area) = page(root, self.title)?;
+        let t0 = self
+            .tracks
+            .iter()
+            .map(|k| k.t[0])
+            .fold(f64::INFINITY, f64::min);
+        let t1 = self
+            .tracks
+            .iter()
+            .map(|k| k.t[k.t.len() - 1])
+            .fold(f64::NEG_INFINITY, f64::max);
+        let (t0, t1) = if t1 > t0 {
+            (t0, t1)
+        } else {
+            (t0 - 0.5, t0 + 0.5)
+        };
+        let (y0, y1) = (-1.1 * self.u_max, 1.1 * self.u_max);
+        let mut chart = chart_builder(&area).build_cartesian_2d(t0..t1, y0..y1)?;
+        mesh(&mut chart, "t (s)", "u (rad/s)", None)?;
+        let plot = chart.plotting_area();
+
+        for level in [-self.u_max, self.u_max] {
+            plot.draw(&DashedPathElement::new(
+                vec![(t0, level), (t1, level)],
+                4,
+                4,
+                REFERENCE.stroke_width(1),
+            ))?;
+        }
+        // Desired first, so the flown control is on top where they coincide.
+        for (i, track) in self.tracks.iter().enumerate() {
+            let pts: Vec<(f64, f64)> = track
+                .t
+                .iter()
+                .copied()
+                .zip(track.u_desired.iter().copied())
+                .collect();
+            for run in clip_y(&pts, y0, y1) {
+                plot.draw(&DashedPathElement::new(
+                    run,
+                    10,
+                    6,
+                    colour(i).mix(0.9).stroke_width(2),
+                ))?;
+            }
+        }
+        for (i, track) in self.tracks.iter().enumerate() {
+            let pts: Vec<(f64, f64)> = track
+                .t
+                .iter()
+                .copied()
+                .zip(track.u.iter().copied())
+                .collect();
+            for run in clip_y(&pts, y0, y1) {
+                if run.len() == 1 {
+                    plot.draw(&Circle::new(run[0], 2, colour(i).filled()))?;
+                } else {
+                    plot.draw(&PathElement::new(run, colour(i).stroke_width(2)))?;
+                }
+            }
+        }
+
+        let vehicles: Vec<Entry> = self
+            .tracks
+            .iter()
+            .enumerate()
+            .map(|(i, t)| Entry::new(Key::Line(colour(i)), t.label.clone()))
+            .collect();
+        let keys = vec![
+            Entry::new(Key::Line(INK), "u (flown)"),
+            Entry::new(Key::Dashed(INK), "u_d (desired)"),
+            Entry::new(Key::Dashed(REFERENCE), "±u_max"),
+        ];
+        let top = plot.get_base_pixel().1 - legend_area.get_base_pixel().1;
+        legend::draw(&legend_area, top, &[vehicles, keys])
+    }
+}

@@ -1,0 +1,174 @@
+//! Fig. 5 / Fig. 7 of the paper: vehicle paths in the plane, equal aspect ratio, vehicles drawn
+//! as circles of radius `d_sep / 2` at regular times, desired straight paths dotted.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::element::DottedPathElement;
+use plotters::prelude::*;
+
+use crate::error::{InputError, PlotError};
+use crate::geom::{circle, equal_aspect, interp, marker_times, Bbox};
+use crate::legend::{self, Entry, Key};
+use crate::render::{render, AreaResult, Scene};
+use crate::style::{chart_builder, colour, lighten, mesh, page, triangle, INK};
+use crate::validate;
+use crate::TrajectoryFigure;
+
+/// Most vehicle circles drawn along one track; a smaller `circle_every` is an input error.
+const MAX_CIRCLES_PER_TRACK: f64 = 10_000.0;
+/// Segments of the polygon that draws one circle.
+const CIRCLE_SEGMENTS: usize = 72;
+
+/// Draws the vehicles' paths in the plane (the paper's Fig. 5 and Fig. 7) to `stem.svg` and
+/// `stem.png`.
+///
+/// Reads each track's `t`, `x`, `y`, `heading` (which must have equal lengths, at least one
+/// sample, all finite, `t` non-decreasing) and `desired_path`; `u` and `u_desired` are ignored.
+/// Each track is a solid line in [`palette`](crate::palette)`(i)`, its desired path dotted in the
+/// same colour, a triangle at the start points along the initial heading, and circles of radius
+/// `circle_radius` show the vehicle at `t[0]`, every `circle_every` seconds after, and at the
+/// last sample. Both axes have the same units per pixel, so circles stay round.
+///
+/// `circle_radius` must be finite and `>= 0` (0 draws no circles); `circle_every` must be `> 0`
+/// and may be `f64::INFINITY` (circles at start and end only), and may not ask for more than
+/// 10 000 circles per track. The parent directory of `stem` must exist; files are written whole
+/// (temporary file, then rename).
+pub fn draw_trajectories(fig: &TrajectoryFigure, stem: &Path) -> Result<(), PlotError> {
+    validate_fig(fig).map_err(|e| e.at(stem))?;
+    render(fig, stem)
+}
+
+fn validate_fig(fig: &TrajectoryFigure) -> Result<(), InputError> {
+    validate::tracks_non_empty(fig.tracks)?;
+    for (i, track) in fig.tracks.iter().enumerate() {
+        validate::trajectory_track(i, track)?;
+    }
+    let r = fig.circle_radius;
+    if !(r.is_finite() && r >= 0.0) {
+        return Err(InputError::new(
+            "circle_radius",
+            format!("is {r} (must be finite and >= 0)"),
+        ));
+    }
+    let every = fig.circle_every;
+    if every.is_nan() || every <= 0.0 {
+        return Err(InputError::new(
+            "circle_every",
+            format!("is {every} (must be > 0 seconds, or infinity for start and end only)"),
+        ));
+    }
+    for (i, track) in fig.tracks.iter().enumerate() {
+        let span = track.t[track.t.len() - 1] - track.t[0];
+        if span / every > MAX_CIRCLES_PER_TRACK {
+            return Err(InputError::new(
+                "circle_every",
+                format!(
+                    "is {every} s, which would draw {:.0} circles along tracks[{i}] (at most {MAX_CIRCLES_PER_TRACK})",
+                    span / every
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+impl Scene for TrajectoryFigure<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> AreaResult<DB> {
+        let (area, legend_area) = page(root, self.title)?;
+
+        // The plotting area's pixel size does not depend on the ranges: measure it first, then
+        // choose ranges with equal units per pixel.
+        let (pw, ph) = chart_builder(&area)
+            .build_cartesian_2d(0.0..1.0, 0.0..1.0)?
+            .plotting_area()
+            .dim_in_pixel();
+        let mut bbox = Bbox::empty();
+        for track in self.tracks {
+            for (&x, &y) in track.x.iter().zip(&track.y) {
+                bbox.add(x, y);
+            }
+            for p in track.desired_path.iter().flatten() {
+                bbox.add(p.0, p.1);
+            }
+        }
+        let (xr, yr) = equal_aspect(bbox, self.circle_radius, pw, ph);
+        let mut chart = chart_builder(&area).build_cartesian_2d(xr, yr)?;
+        mesh(&mut chart, "x (units)", "y (units)", None)?;
+        let plot = chart.plotting_area();
+
+        // Bottom to top: desired paths, vehicle circles, paths, start markers.
+        for (i, track) in self.tracks.iter().enumerate() {
+            if let Some([a, b]) = track.desired_path {
+                let c = colour(i);
+                plot.draw(&DottedPathElement::new(vec![a, b], 0, 8, move |p| {
+                    Circle::new(p, 2, c.mix(0.85).filled())
+                }))?;
+            }
+        }
+        if self.circle_radius > 0.0 {
+            for (i, track) in self.tracks.iter().enumerate() {
+                let (t0, t1) = (track.t[0], track.t[track.t.len() - 1]);
+                for tm in marker_times(t0, t1, self.circle_every) {
+                    let (cx, cy) = (
+                        interp(&track.t, &track.x, tm),
+                        interp(&track.t, &track.y, tm),
+                    );
+                    plot.draw(&PathElement::new(
+                        circle(cx, cy, self.circle_radius, CIRCLE_SEGMENTS),
+                        lighten(colour(i), 0.45).stroke_width(2),
+                    ))?;
+                }
+            }
+        }
+        for (i, track) in self.tracks.iter().enumerate() {
+            let pts: Vec<(f64, f64)> = track
+                .x
+                .iter()
+                .copied()
+                .zip(track.y.iter().copied())
+                .collect();
+            if pts.len() > 1 {
+                plot.draw(&PathElement::new(pts, colour(i).stroke_width(3)))?;
+            }
+        }
+        for (i, track) in self.tracks.iter().enumerate() {
+            let tri = triangle(track.heading[0], 12.0);
+            let mut outline = tri.clone();
+            outline.push(tri[0]);
+            plot.draw(
+                &(EmptyElement::at((track.x[0], track.y[0]))
+                    + Polygon::new(tri, colour(i).filled())
+                    + PathElement::new(outline, BLACK.stroke_width(1))),
+            )?;
+        }
+
+        let vehicles: Vec<Entry> = self
+            .tracks
+            .iter()
+            .enumerate()
+            .map(|(i, t)| Entry::new(Key::Line(colour(i)), t.label.clone()))
+            .collect();
+        let mut keys = Vec::new();
+        if self.tracks.iter().any(|t| t.desired_path.is_some()) {
+            keys.push(Entry::new(Key::Dotted(INK), "desired path"));
+        }
+        keys.push(Entry::new(Key::Triangle(INK), "start, heading"));
+        if self.circle_radius > 0.0 {
+            keys.push(Entry::new(
+                Key::Ring(lighten(INK, 0.45)),
+                format!("vehicle, r = {}", self.circle_radius),
+            ));
+            keys.push(Entry::new(
+                Key::Blank,
+                if self.circle_every.is_finite() {
+                    format!("every {} s", self.circle_every)
+                } else {
+                    "at start and end".to_owned()
+                },
+            ));
+        }
+        let top = plot.get_base_pixel().1 - legend_area.get_base_pixel().1;
+        legend::draw(&legend_area, top, &[vehicles, keys])
+    }
+}
