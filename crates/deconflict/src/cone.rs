@@ -45,6 +45,9 @@ const MAX_ARCS: usize = 4;
 pub struct Cone {
     arcs: [HeadingArc; MAX_ARCS],
     len: usize,
+    /// Every heading conflicts. The single arc (lo 0, width 2π) cannot say so by itself: an
+    /// open arc of width 2π leaves out its `lo`, which here is heading 0.
+    every_heading: bool,
     /// The pair is already closer than d_sep; the cone is the closing-heading extension
     /// documented in the module docs.
     pub inside_separation: bool,
@@ -60,8 +63,18 @@ impl Cone {
         Cone {
             arcs: [Self::EMPTY_ARC; MAX_ARCS],
             len: 0,
+            every_heading: false,
             inside_separation,
         }
+    }
+
+    /// The whole circle: arc (0, 2π), and `contains` is `true` for heading 0 as well.
+    fn push_every_heading(&mut self) {
+        self.push(HeadingArc {
+            lo: 0.0,
+            width: TAU,
+        });
+        self.every_heading = true;
     }
 
     fn push(&mut self, arc: HeadingArc) {
@@ -82,8 +95,9 @@ impl Cone {
     }
 
     /// `true` when heading `psi` is inside the cone (strictly; edges are conflict-free).
+    /// When every heading conflicts, `true` for every `psi`.
     pub fn contains(&self, psi: f64) -> bool {
-        self.arcs().iter().any(|a| a.contains(psi))
+        self.every_heading || self.arcs().iter().any(|a| a.contains(psi))
     }
 }
 
@@ -116,10 +130,7 @@ pub fn heading_cone(own: &VehicleState, other: &VehicleState, d_sep: f64) -> Con
     if own.speed == 0.0 {
         // Turning does not change a stopped vehicle's relative velocity: all headings or none.
         if conflicting(-other_velocity) {
-            cone.push(HeadingArc {
-                lo: 0.0,
-                width: TAU,
-            });
+            cone.push_every_heading();
         }
         return cone;
     }
@@ -173,10 +184,7 @@ pub fn heading_cone(own: &VehicleState, other: &VehicleState, d_sep: f64) -> Con
     let conflicting_at = |psi: f64| conflicting(Vec2::from_angle(psi) * own.speed - other_velocity);
     if crossings.is_empty() {
         if conflicting_at(0.0) {
-            cone.push(HeadingArc {
-                lo: 0.0,
-                width: TAU,
-            });
+            cone.push_every_heading();
         }
         return cone;
     }
@@ -194,10 +202,7 @@ pub fn heading_cone(own: &VehicleState, other: &VehicleState, d_sep: f64) -> Con
         inside_flags[i] = end > start && conflicting_at(0.5 * (start + end));
     }
     if inside_flags[..n].iter().all(|&f| f) {
-        cone.push(HeadingArc {
-            lo: 0.0,
-            width: TAU,
-        });
+        cone.push_every_heading();
         return cone;
     }
     // Walk once round starting after an outside interval, so that a run of inside intervals

@@ -1,0 +1,231 @@
+//! No NaN, no panic: `Controller::decide` on any finite input returns a finite u within
+//! [−u_max, u_max] (eq. (2)); any non-finite input is an `Err` naming the field and, for a
+//! sensed vehicle, its index.
+
+use std::f64::consts::PI;
+
+use deconflict::{
+    Controller, ErrorKind, Params, Saturation, Sensed, Situation, Vec2, VehicleState,
+};
+use proptest::prelude::*;
+
+use crate::support::config;
+
+const SEED_FINITE_INPUTS: u64 = 0x2008_0005;
+const SEED_NON_FINITE_INPUTS: u64 = 0x2008_0006;
+
+/// Coordinates up to ±1e6, sometimes exactly on a shared point (coincident vehicles).
+fn coordinate() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        3 => -1e6..1e6f64,
+        3 => -10.0..10.0f64,
+        1 => Just(0.0),
+        1 => -1e-9..1e-9f64,
+    ]
+}
+
+/// Speeds: zero, subnormal-small, ordinary, large, and 1 (equal to other 1s).
+fn speed() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        2 => Just(0.0),
+        1 => Just(5e-324),
+        1 => 1e-300..1e-200f64,
+        3 => Just(1.0),
+        3 => 0.0..10.0f64,
+        1 => 10.0..1e3f64,
+    ]
+}
+
+fn heading() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        3 => -10.0..10.0f64,
+        1 => -1e6..1e6f64,
+        1 => prop::sample::select(vec![0.0, -0.0, PI, -PI, 2.0 * PI, PI / 2.0]),
+    ]
+}
+
+fn state() -> impl Strategy<Value = VehicleState> {
+    (coordinate(), coordinate(), heading(), speed()).prop_map(|(x, y, h, v)| VehicleState {
+        position: Vec2::new(x, y),
+        heading: h,
+        speed: v,
+    })
+}
+
+fn params() -> impl Strategy<Value = Params> {
+    (
+        prop_oneof![1e-6..1e6f64, 0.1..10.0f64],
+        prop_oneof![Just(0.0), 0.0..10.0f64],
+        prop_oneof![1e-9..1e-3f64, 1e-3..10.0f64],
+        prop_oneof![
+            Just(Saturation::Symmetric),
+            (0.0..=1.0f64).prop_map(|right_fraction| Saturation::Asymmetric { right_fraction }),
+        ],
+    )
+        .prop_map(|(d, u, e, s)| Params::new(d, u, e, s).unwrap())
+}
+
+proptest! {
+    #![proptest_config(config(1024, SEED_FINITE_INPUTS))]
+
+    #[test]
+    fn decide_is_finite_for_any_finite_input(
+        p in params(),
+        own in state(),
+        sensed in prop::collection::vec((state(), any::<bool>(), prop_oneof![1e-6..1e6f64, 0.1..10.0f64]), 0..8),
+        u_desired in prop_oneof![-1e6..1e6f64, -2.0..2.0f64],
+    ) {
+        // Some sensed vehicles sit exactly on the own vehicle.
+        let sensed: Vec<Sensed> = sensed
+            .into_iter()
+            .map(|(s, coincide, d_sep)| {
+                let state = if coincide { VehicleState { position: own.position, ..s } } else { s };
+                Sensed { state, d_sep }
+            })
+            .collect();
+        let mut controller = Controller::new(p).unwrap();
+        let states: Vec<VehicleState> = sensed.iter().map(|s| s.state).collect();
+        let decisions = [
+            controller.decide(&own, u_desired, &states).unwrap(),
+            controller.decide_with(&own, u_desired, sensed.iter().copied()).unwrap(),
+        ];
+        for d in decisions {
+            prop_assert!(d.u.is_finite() && d.u.abs() <= p.u_max, "u = {} ({:?})", d.u, d);
+            prop_assert!(d.u_desired.is_finite());
+            let (g_plus, g_minus) = (d.gamma_plus(), d.gamma_minus());
+            prop_assert!(g_plus.is_finite() && g_minus.is_finite(), "{:?}", d);
+            prop_assert!(g_plus + g_minus >= 0.0, "eq. (29): {:?}", d);
+            if sensed.is_empty() {
+                prop_assert_eq!(d.gammas.situation, Situation::Clear);
+            }
+            for arc in controller.cones() {
+                prop_assert!(arc.arc.lo.is_finite() && arc.arc.width.is_finite());
+            }
+        }
+    }
+}
+
+/// Replaces one field of a state by `bad`.
+fn with_bad(s: VehicleState, field: &str, bad: f64) -> VehicleState {
+    let mut s = s;
+    match field {
+        "x" => s.position.x = bad,
+        "y" => s.position.y = bad,
+        "heading" => s.heading = bad,
+        "speed" => s.speed = bad,
+        _ => unreachable!(),
+    }
+    s
+}
+
+const STATE_FIELDS: [&str; 4] = ["x", "y", "heading", "speed"];
+const NON_FINITE: [f64; 3] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+
+proptest! {
+    #![proptest_config(config(256, SEED_NON_FINITE_INPUTS))]
+
+    /// A non-finite value anywhere: Err naming the field; for a sensed vehicle also its index.
+    #[test]
+    fn non_finite_inputs_are_named_errors(
+        own in state(),
+        sensed in prop::collection::vec(state(), 1..6),
+        field in prop::sample::select(STATE_FIELDS.to_vec()),
+        bad in prop::sample::select(NON_FINITE.to_vec()),
+        pick in any::<prop::sample::Index>(),
+    ) {
+        let mut controller = Controller::new(Params::default()).unwrap();
+
+        let err = controller.decide(&with_bad(own, field, bad), 0.0, &sensed).unwrap_err();
+        prop_assert_eq!((err.field, err.neighbour, err.kind), (field, None, ErrorKind::NotFinite));
+
+        let k = pick.index(sensed.len());
+        let mut bad_sensed = sensed.clone();
+        bad_sensed[k] = with_bad(sensed[k], field, bad);
+        let err = controller.decide(&own, 0.0, &bad_sensed).unwrap_err();
+        prop_assert_eq!((err.field, err.neighbour, err.kind), (field, Some(k), ErrorKind::NotFinite));
+        prop_assert!(err.to_string().contains(field), "{}", err);
+        prop_assert!(err.to_string().contains(&format!("sensed vehicle {k}")), "{}", err);
+
+        let err = controller.decide(&own, bad, &sensed).unwrap_err();
+        prop_assert_eq!((err.field, err.neighbour), ("u_desired", None));
+
+        // Per-pair separation: non-finite or non-positive d_sep of sensed vehicle k.
+        for d_sep in [bad, 0.0, -1.0] {
+            let per_pair = sensed.iter().enumerate().map(|(i, s)| Sensed {
+                state: *s,
+                d_sep: if i == k { d_sep } else { 2.0 },
+            });
+            let err = controller.decide_with(&own, 0.0, per_pair).unwrap_err();
+            prop_assert_eq!((err.field, err.neighbour), ("d_sep", Some(k)));
+        }
+
+        // A negative speed is out of range, not a NaN downstream.
+        bad_sensed[k] = with_bad(sensed[k], "speed", -1.0);
+        let err = controller.decide(&own, 0.0, &bad_sensed).unwrap_err();
+        prop_assert_eq!((err.field, err.neighbour), ("speed", Some(k)));
+        prop_assert!(matches!(err.kind, ErrorKind::OutOfRange(_)));
+    }
+}
+
+/// The first bad value wins: the own state is checked before u_d and the sensed vehicles.
+#[test]
+fn own_state_is_checked_first() {
+    let mut controller = Controller::new(Params::default()).unwrap();
+    let own = with_bad(
+        VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap(),
+        "heading",
+        f64::NAN,
+    );
+    let other = with_bad(
+        VehicleState::new(5.0, 0.0, 0.0, 1.0).unwrap(),
+        "x",
+        f64::NAN,
+    );
+    let err = controller.decide(&own, f64::NAN, &[other]).unwrap_err();
+    assert_eq!((err.field, err.neighbour), ("heading", None));
+}
+
+/// Far beyond ±1e6: extreme finite values (up to ±f64::MAX, subnormal d_sep and ε) still give
+/// Ok with a finite u in [−u_max, u_max] and finite γ± with γ⁺ + γ⁻ ≥ 0. The crate promises
+/// this for every finite input (error.rs); differences of positions may overflow to ±∞ inside.
+#[test]
+fn extreme_finite_values_never_give_nan() {
+    let coordinates = [
+        0.0,
+        5e-324,
+        1e-300,
+        1.0,
+        1e10,
+        1e200,
+        1e300,
+        f64::MAX,
+        -f64::MAX,
+    ];
+    let speeds = [0.0, 5e-324, 1.0, 1e300, f64::MAX];
+    let headings = [0.0, 1.0, 1e300, f64::MAX];
+    let separations = [5e-324, 1.0, 1e300, f64::MAX];
+    let limits = [(0.0, 0.1), (1.0, 5e-324), (1.0, 0.1), (f64::MAX, f64::MAX)];
+    for &x in &coordinates {
+        for &v in &speeds {
+            for &h in &headings {
+                for &d_sep in &separations {
+                    for &(u_max, epsilon) in &limits {
+                        let p = Params::new(d_sep, u_max, epsilon, Saturation::Symmetric).unwrap();
+                        let own = VehicleState::new(-x, 0.5 * x, h, 1.0).unwrap();
+                        let other = VehicleState::new(x, -x, 2.0, v).unwrap();
+                        let d = Controller::new(p)
+                            .unwrap()
+                            .decide(&own, 0.5, &[other, own])
+                            .unwrap();
+                        let ok = d.u.is_finite()
+                            && d.u.abs() <= u_max
+                            && d.gamma_plus().is_finite()
+                            && d.gamma_minus().is_finite()
+                            && d.gamma_plus() + d.gamma_minus() >= 0.0;
+                        assert!(ok, "x {x} v {v} h {h} d_sep {d_sep} u_max {u_max}: {d:?}");
+                    }
+                }
+            }
+        }
+    }
+}
