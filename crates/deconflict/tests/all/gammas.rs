@@ -473,7 +473,13 @@ proptest! {
 /// differently, a few ulps of 2π apart; 1e-9 leaves room for the sqrt amplification near
 /// tangent cones without hiding a wrong edge (any real disagreement is ≥ the sampling step).
 fn assert_same_gammas(fast: &Gammas, reference: &Gammas) -> Result<(), TestCaseError> {
-    prop_assert_eq!(fast.situation, reference.situation, "{:?} vs {:?}", fast, reference);
+    prop_assert_eq!(
+        fast.situation,
+        reference.situation,
+        "{:?} vs {:?}",
+        fast,
+        reference
+    );
     prop_assert!(
         (fast.gamma_plus - reference.gamma_plus).abs() <= 1e-9
             && (fast.gamma_minus - reference.gamma_minus).abs() <= 1e-9,
