@@ -7,11 +7,13 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod bench;
 mod desired;
 mod error;
 mod integrate;
 mod metrics;
 mod neighbours;
+mod orca;
 mod policy;
 mod rng;
 mod scenario;
@@ -23,6 +25,7 @@ pub use error::SimError;
 pub use integrate::advance;
 pub use metrics::{Collisions, Metrics, MinSeparation, PairObservation, VehicleMetrics};
 pub use neighbours::Grid;
+pub use orca::Orca;
 pub use policy::{fly_desired, Avoidance, Command, Deconflict, NoAvoidance, Scratch};
 pub use rng::SplitMix64;
 pub use scenario::{policy_by_name, DesiredSpec, GeneratorSpec, Scenario, ScenarioFile};

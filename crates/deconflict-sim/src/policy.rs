@@ -1,7 +1,7 @@
 //! Avoidance policies: the plug-in point where the paper's law and the baselines meet the
 //! same vehicles. A policy maps (own state, u_d, sensed vehicles) to a turn rate.
 
-use deconflict::{Controller, Error, Params, Sensed, VehicleState};
+use deconflict::{Controller, Error, Neighbour, Params, VehicleState};
 
 /// What one vehicle flies for one step, and the avoidance diagnostics of the paper's law.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -25,6 +25,8 @@ pub struct Command {
 pub struct Scratch {
     /// The paper's controller with its buffers (always present: it supplies diagnostics).
     pub controller: Controller,
+    /// Buffer for ORCA's neighbour list.
+    pub agents: Vec<std::borrow::Cow<'static, dodgy_2d::Agent>>,
 }
 
 impl Scratch {
@@ -32,6 +34,7 @@ impl Scratch {
     pub fn new(params: Params) -> Result<Self, Error> {
         Ok(Scratch {
             controller: Controller::new(params)?,
+            agents: Vec::new(),
         })
     }
 }
@@ -48,7 +51,7 @@ pub trait Avoidance: Send + Sync + core::fmt::Debug {
         scratch: &mut Scratch,
         own: &VehicleState,
         u_desired: f64,
-        sensed: &[Sensed],
+        sensed: &[Neighbour],
         dt: f64,
     ) -> Result<Command, Error>;
 }
@@ -67,12 +70,12 @@ impl Avoidance for Deconflict {
         scratch: &mut Scratch,
         own: &VehicleState,
         u_desired: f64,
-        sensed: &[Sensed],
+        sensed: &[Neighbour],
         _dt: f64,
     ) -> Result<Command, Error> {
         let d = scratch
             .controller
-            .decide_with(own, u_desired, sensed.iter().copied())?;
+            .decide_neighbours(own, u_desired, sensed)?;
         Ok(Command {
             u: d.u,
             u_desired: d.u_desired,
@@ -98,7 +101,7 @@ impl Avoidance for NoAvoidance {
         scratch: &mut Scratch,
         own: &VehicleState,
         u_desired: f64,
-        sensed: &[Sensed],
+        sensed: &[Neighbour],
         dt: f64,
     ) -> Result<Command, Error> {
         let mut c = Deconflict.command(scratch, own, u_desired, sensed, dt)?;

@@ -352,9 +352,10 @@ pub fn policy_by_name(name: &str) -> Result<Box<dyn Avoidance>, SimError> {
     match name {
         "deconflict" => Ok(Box::new(Deconflict)),
         "none" => Ok(Box::new(NoAvoidance)),
+        "orca" => Ok(Box::new(crate::orca::Orca::default())),
         other => Err(SimError::invalid(
             "policy",
-            format!("unknown policy {other:?} (expected \"deconflict\" or \"none\")"),
+            format!("unknown policy {other:?} (expected \"deconflict\", \"orca\" or \"none\")"),
         )),
     }
 }

@@ -6,7 +6,7 @@
 //! parallel (rayon); each vehicle's result depends only on the snapshot, so the output is
 //! bit-identical whatever the number of threads.
 
-use deconflict::{Params, Sensed, VehicleState};
+use deconflict::{Neighbour, Params, Vec2, VehicleState};
 use rayon::prelude::*;
 
 use crate::desired::DesiredController;
@@ -58,6 +58,8 @@ pub struct VehicleStep {
     pub conflicted: bool,
     /// Number of sensed vehicles with a higher index closer than the pair's separation.
     pub collisions_above: u32,
+    /// Number of vehicles sensed.
+    pub sensed: u32,
 }
 
 /// A running simulation.
@@ -74,6 +76,8 @@ pub struct World {
     metrics: Metrics,
     warnings: Vec<String>,
     workers: Vec<Worker>,
+    /// v e(ψ) of every vehicle this step: one `sin_cos` per vehicle, not per pair.
+    velocities: Vec<Vec2>,
 }
 
 /// Vehicles per parallel work item. Each item keeps its own [`Worker`] across steps, so
@@ -85,7 +89,7 @@ const CHUNK: usize = 512;
 struct Worker {
     scratch: Scratch,
     ids: Vec<u32>,
-    sensed: Vec<Sensed>,
+    sensed: Vec<Neighbour>,
 }
 
 impl Worker {
@@ -102,6 +106,7 @@ impl Worker {
 /// The read-only snapshot every vehicle decides from.
 struct StepContext<'a> {
     states: &'a [VehicleState],
+    velocities: &'a [Vec2],
     vehicles: &'a [Vehicle],
     grid: &'a Grid,
     policy: &'a dyn Avoidance,
@@ -147,9 +152,16 @@ impl StepContext<'_> {
         }
         w.sensed.clear();
         let ri = vehicles[i].radius;
-        w.sensed.extend(w.ids.iter().map(|&j| Sensed {
-            state: states[j as usize],
-            d_sep: ri + vehicles[j as usize].radius,
+        let velocities = self.velocities;
+        w.sensed.extend(w.ids.iter().map(|&j| {
+            let s = &states[j as usize];
+            Neighbour {
+                position: s.position,
+                velocity: velocities[j as usize],
+                speed: s.speed,
+                heading: s.heading,
+                d_sep: ri + vehicles[j as usize].radius,
+            }
         }));
         let vehicle = &vehicles[i];
         let t = self.t;
@@ -167,7 +179,14 @@ impl StepContext<'_> {
         if !vehicle.cooperative {
             fly_desired(&mut command, self.params.u_max, u_desired);
         }
-        Ok(observe(i, own, &w.ids, &w.sensed, command))
+        Ok(observe(
+            i,
+            own,
+            self.velocities[i],
+            &w.ids,
+            &w.sensed,
+            command,
+        ))
     }
 }
 
@@ -245,6 +264,7 @@ impl World {
             metrics: Metrics::new(n),
             warnings: Vec::new(),
             workers: Vec::new(),
+            velocities: Vec::new(),
             vehicles,
         };
         world.check_initial_separation();
@@ -350,8 +370,12 @@ impl World {
         let t = self.time();
         let dt = self.settings.dt;
         let params = self.settings.params;
+        self.velocities.clear();
+        self.velocities
+            .extend(self.states.iter().map(VehicleState::velocity));
         let ctx = StepContext {
             states: &self.states,
+            velocities: &self.velocities,
             vehicles: &self.vehicles,
             grid: &self.grid,
             policy: &*self.policy,
@@ -378,19 +402,32 @@ impl World {
             dt,
             last: self.step_index == self.total_steps,
         };
-        let (states, steps, vehicles) = (&self.states, &self.steps, &self.vehicles);
+        let colliding = self.steps.iter().any(|s| s.collisions_above > 0);
+        if colliding && self.settings.sensing_range.is_none() {
+            // All-to-all mode builds no grid; one with cells of the largest separation
+            // finds every colliding pair in O(N).
+            let reach = 2.0 * self.vehicles.iter().map(|v| v.radius).fold(0.0, f64::max);
+            self.grid
+                .rebuild(self.states.iter().map(|s| s.position), reach);
+        }
+        let (states, steps, vehicles, grid) =
+            (&self.states, &self.steps, &self.vehicles, &self.grid);
         self.metrics.observe(
             observation,
             states,
             steps,
             |i, visit| {
-                // Rescan only vehicles that reported a collision (rare), to name the pairs.
+                // Only vehicles that reported a collision (rare) are rescanned, to name the
+                // pairs; a colliding pair is always within one grid cell's reach.
                 let pi = states[i].position;
-                for (j, s) in states.iter().enumerate().skip(i + 1) {
-                    if (s.position - pi).length() < vehicles[i].radius + vehicles[j].radius {
+                grid.for_each_candidate(i, |j| {
+                    if j > i
+                        && (states[j].position - pi).length()
+                            < vehicles[i].radius + vehicles[j].radius
+                    {
                         visit(j);
                     }
-                }
+                });
             },
             |i| vehicles[i].desired.cross_track(&states[i]),
         );
@@ -442,8 +479,9 @@ impl World {
 fn observe(
     i: usize,
     own: &VehicleState,
+    own_velocity: Vec2,
     ids: &[u32],
-    sensed: &[Sensed],
+    sensed: &[Neighbour],
     command: Command,
 ) -> VehicleStep {
     let mut step = VehicleStep {
@@ -452,21 +490,24 @@ fn observe(
         nearest_index: u32::MAX,
         conflicted: false,
         collisions_above: 0,
+        sensed: ids.len() as u32,
     };
+    let mut nearest_sq = f64::INFINITY;
     for (&j, s) in ids.iter().zip(sensed) {
-        let d = (s.state.position - own.position).length();
-        if d < step.nearest {
-            step.nearest = d;
+        let r = s.position - own.position;
+        let d_sq = r.length_squared();
+        if d_sq < nearest_sq {
+            nearest_sq = d_sq;
             step.nearest_index = j;
         }
-        if d < s.d_sep {
+        if d_sq < s.d_sep * s.d_sep {
             if j as usize > i {
                 step.collisions_above += 1;
             }
         } else if !step.conflicted {
-            let (r, v) = deconflict::relative(own, &s.state);
-            step.conflicted = deconflict::conflict_relative(r, v, s.d_sep);
+            step.conflicted = deconflict::conflict_relative(r, own_velocity - s.velocity, s.d_sep);
         }
     }
+    step.nearest = nearest_sq.sqrt();
     step
 }

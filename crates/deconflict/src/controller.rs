@@ -8,6 +8,8 @@
 
 use crate::cone::heading_cone;
 use crate::error::{check, Error};
+use crate::fast::{fast_gammas, push_cone, tagged, FastArc, Neighbour};
+use crate::geometry::Vec2;
 use crate::law::{control_function_piece, Piece};
 use crate::params::Params;
 use crate::state::VehicleState;
@@ -71,8 +73,9 @@ pub struct Sensed {
 #[derive(Clone, Debug)]
 pub struct Controller {
     params: Params,
-    cones: Vec<TaggedArc>,
-    united: Vec<UnitedArc>,
+    own_heading: f64,
+    cones: Vec<FastArc>,
+    united: Vec<FastArc>,
 }
 
 impl Controller {
@@ -81,6 +84,7 @@ impl Controller {
         params.validate()?;
         Ok(Controller {
             params,
+            own_heading: 0.0,
             cones: Vec::new(),
             united: Vec::new(),
         })
@@ -123,22 +127,81 @@ impl Controller {
     where
         I: IntoIterator<Item = Sensed>,
     {
-        own.validate()?;
-        let (u_desired_sat, desired_limited) = self.params.saturate_desired(u_desired)?;
-        self.cones.clear();
+        self.begin(own)?;
+        let own_dir = Vec2::from_angle(own.heading);
         let mut separation_violations = 0;
         for (index, s) in sensed.into_iter().enumerate() {
             s.state.validate().map_err(|e| e.for_neighbour(index))?;
-            check("d_sep", s.d_sep, |d| d > 0.0, "d_sep > 0")
-                .map_err(|e| e.for_neighbour(index))?;
-            let cone = heading_cone(own, &s.state, s.d_sep);
-            separation_violations += usize::from(cone.inside_separation);
-            self.cones.extend(cone.arcs().iter().map(|&arc| TaggedArc {
-                arc,
-                neighbour: index,
-            }));
+            let n = Neighbour::from_state(&s.state, s.d_sep);
+            separation_violations += self.add(own, own_dir, &n, index)?;
         }
-        let gammas = united_gammas(own.heading, &self.cones, &mut self.united);
+        self.finish(u_desired, separation_violations)
+    }
+
+    /// The hot path: one control step against neighbours whose velocities are precomputed
+    /// (a simulator computes each vehicle's `sin_cos` once per step). Same result as
+    /// [`Controller::decide_with`] on the same vehicles.
+    ///
+    /// # Runtime
+    /// O(k log k); no trigonometry per pair when speeds are equal and no pair is inside
+    /// d_sep, two `atan2` per call.
+    pub fn decide_neighbours(
+        &mut self,
+        own: &VehicleState,
+        u_desired: f64,
+        neighbours: &[Neighbour],
+    ) -> Result<Decision, Error> {
+        self.begin(own)?;
+        let own_dir = Vec2::from_angle(own.heading);
+        let mut separation_violations = 0;
+        for (index, n) in neighbours.iter().enumerate() {
+            // One cheap test for the common case; the named error only on the slow path.
+            let plausible = n.position.is_finite()
+                && n.velocity.is_finite()
+                && n.heading.is_finite()
+                && n.speed.is_finite()
+                && n.speed >= 0.0
+                && n.d_sep.is_finite()
+                && n.d_sep > 0.0;
+            if !plausible {
+                check_neighbour(n).map_err(|e| e.for_neighbour(index))?;
+            }
+            separation_violations +=
+                usize::from(push_cone(own, own_dir, n, index, &mut self.cones));
+        }
+        self.finish(u_desired, separation_violations)
+    }
+
+    fn begin(&mut self, own: &VehicleState) -> Result<(), Error> {
+        own.validate()?;
+        self.own_heading = own.heading;
+        self.cones.clear();
+        Ok(())
+    }
+
+    #[inline]
+    fn add(
+        &mut self,
+        own: &VehicleState,
+        own_dir: Vec2,
+        n: &Neighbour,
+        index: usize,
+    ) -> Result<usize, Error> {
+        check("d_sep", n.d_sep, |d| d > 0.0, "d_sep > 0").map_err(|e| e.for_neighbour(index))?;
+        Ok(usize::from(push_cone(
+            own,
+            own_dir,
+            n,
+            index,
+            &mut self.cones,
+        )))
+    }
+
+    fn finish(&mut self, u_desired: f64, separation_violations: usize) -> Result<Decision, Error> {
+        let (u_desired_sat, desired_limited) = self.params.saturate_desired(u_desired)?;
+        self.united.clear();
+        self.united.extend_from_slice(&self.cones);
+        let gammas = fast_gammas(&mut self.united);
         let (u, piece) = control_function_piece(
             gammas.gamma_plus,
             gammas.gamma_minus,
@@ -155,15 +218,28 @@ impl Controller {
         })
     }
 
-    /// The cones of the last call, one entry per arc, tagged with the sensed vehicle.
-    pub fn cones(&self) -> &[TaggedArc] {
-        &self.cones
+    /// The cones of the last call, one entry per arc, tagged with the sensed vehicle, in
+    /// absolute headings (computed on demand from the hot path's edge vectors).
+    pub fn cones(&self) -> impl Iterator<Item = TaggedArc> + '_ {
+        self.cones.iter().map(|a| tagged(a, self.own_heading))
     }
 
-    /// The united cones of the last call, relative to the own heading then.
-    pub fn united(&self) -> &[UnitedArc] {
-        &self.united
+    /// The united cones of the last call, as radian offsets from the own heading then, in
+    /// increasing start (the arc containing the own heading, if any, last).
+    pub fn united(&self) -> impl Iterator<Item = UnitedArc> + '_ {
+        self.united.iter().map(|a| a.united())
     }
+}
+
+fn check_neighbour(n: &Neighbour) -> Result<(), Error> {
+    check("x", n.position.x, |_| true, "finite")?;
+    check("y", n.position.y, |_| true, "finite")?;
+    check("heading", n.heading, |_| true, "finite")?;
+    check("speed", n.speed, |v| v >= 0.0, "speed >= 0")?;
+    check("velocity.x", n.velocity.x, |_| true, "finite")?;
+    check("velocity.y", n.velocity.y, |_| true, "finite")?;
+    check("d_sep", n.d_sep, |d| d > 0.0, "d_sep > 0")?;
+    Ok(())
 }
 
 /// Convenience for one-off use: γ± of `own` against `sensed` (allocates; prefer a

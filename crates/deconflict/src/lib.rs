@@ -40,6 +40,7 @@ mod cone;
 mod conflict;
 mod controller;
 mod error;
+mod fast;
 mod geometry;
 mod law;
 mod params;
@@ -54,6 +55,7 @@ pub use conflict::{
 };
 pub use controller::{gammas_of, Controller, Decision, Sensed};
 pub use error::{Error, ErrorKind};
+pub use fast::Neighbour;
 pub use geometry::{wrap_to_pi, wrap_to_tau, HeadingArc, Vec2};
 pub use law::{control_function, control_function_piece, Piece};
 pub use params::{Params, Saturation};

@@ -19,6 +19,8 @@ mod cone_membership;
 mod control_function;
 #[path = "all/gammas.rs"]
 mod gammas;
+#[path = "all/hot_path.rs"]
+mod hot_path;
 #[path = "all/robustness.rs"]
 mod robustness;
 #[path = "all/symmetry.rs"]

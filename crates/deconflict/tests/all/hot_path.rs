@@ -1,0 +1,54 @@
+//! The controller's trigonometry-free hot path against the radian reference implementation
+//! (`heading_cone` + `united_gammas`, via `gammas_of`), on seeded snapshots weighted toward
+//! the hard cases: neighbours just outside d_sep (near-full cones), unequal speeds, and the
+//! equal-speed edge at ψ_j.
+
+use deconflict::{gammas_of, Controller, Neighbour, Params, Sensed, VehicleState};
+use proptest::prelude::*;
+
+use crate::support::config;
+
+const SEED_HOT_PATH: u64 = 0x4007_9a7e;
+
+fn neighbour() -> impl Strategy<Value = (f64, f64, f64, f64)> {
+    // (distance, bearing, heading, speed)
+    (
+        prop_oneof![2.0..2.000_001f64, 2.0..3.0f64, 3.0..15.0f64],
+        0.0..std::f64::consts::TAU,
+        -10.0..10.0f64,
+        prop_oneof![4 => Just(1.0f64), 1 => 0.0..2.0f64],
+    )
+}
+
+proptest! {
+    #![proptest_config(config(2048, SEED_HOT_PATH))]
+
+    /// Same case of the rule and γ± within 1e-9 rad (both are exact formulas, rounded
+    /// differently; 1e-9 leaves room for the square-root amplification at tangent cones).
+    #[test]
+    fn hot_path_agrees_with_the_radian_reference(
+        heading in -10.0..10.0f64,
+        others in prop::collection::vec(neighbour(), 1..14),
+    ) {
+        let own = VehicleState::new(0.0, 0.0, heading, 1.0).unwrap();
+        let sensed: Vec<Sensed> = others
+            .iter()
+            .map(|&(r, b, h, v)| Sensed {
+                state: VehicleState::new(r * b.cos(), r * b.sin(), h, v).unwrap(),
+                d_sep: 2.0,
+            })
+            .collect();
+        let neighbours: Vec<Neighbour> =
+            sensed.iter().map(|s| Neighbour::from_state(&s.state, s.d_sep)).collect();
+        let mut controller = Controller::new(Params::default()).unwrap();
+        let fast = controller.decide_neighbours(&own, 0.2, &neighbours).unwrap().gammas;
+        let reference = gammas_of(&own, &sensed);
+        prop_assert_eq!(fast.situation, reference.situation, "{:?} vs {:?}", fast, reference);
+        prop_assert!((fast.gamma_plus - reference.gamma_plus).abs() <= 1e-9, "{:?} vs {:?}", fast, reference);
+        prop_assert!((fast.gamma_minus - reference.gamma_minus).abs() <= 1e-9, "{:?} vs {:?}", fast, reference);
+        // decide (states) and decide_neighbours (precomputed velocities) are the same call.
+        let states: Vec<VehicleState> = sensed.iter().map(|s| s.state).collect();
+        let via_states = controller.decide(&own, 0.2, &states).unwrap().gammas;
+        prop_assert_eq!(via_states, fast);
+    }
+}
