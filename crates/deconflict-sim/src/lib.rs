@@ -7,26 +7,33 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod bench;
+mod bands;
 mod desired;
 mod error;
 mod integrate;
 mod metrics;
 mod neighbours;
-mod orca;
+mod paper;
 mod policy;
+mod record;
 mod rng;
 mod scenario;
 mod snapshot;
 mod world;
 
+pub use bands::{bands_of, snapshot_bands, world_bands, VehicleBands};
 pub use desired::{bearing, ConstantTurn, DesiredController, PathFollowing, Waypoints};
 pub use error::SimError;
 pub use integrate::advance;
 pub use metrics::{Collisions, Metrics, MinSeparation, PairObservation, VehicleMetrics};
 pub use neighbours::Grid;
-pub use orca::Orca;
+pub use paper::{
+    control_release_time, follows_after_sign_change, max_u_spread, paper_claims,
+    quasi_steady_gamma, report_markdown, rounding_relapse_note, seed_sweep, sweep_collision_note,
+    Claim, PaperRuns, RelapseCounter, RunEvidence, SeedRun, RELATIVE_SPEED_FLOOR,
+};
 pub use policy::{fly_desired, Avoidance, Command, Deconflict, NoAvoidance, Scratch};
+pub use record::{push_f64, ParamsRecord, Recording, RunSummary, TrajectoryCsv, VehicleSeries};
 pub use rng::SplitMix64;
 pub use scenario::{policy_by_name, DesiredSpec, GeneratorSpec, Scenario, ScenarioFile};
 pub use snapshot::{parse_snapshot, read_snapshot, snapshot_vehicles, SnapshotRow};

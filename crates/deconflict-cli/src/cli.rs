@@ -1,0 +1,244 @@
+//! Command-line arguments (clap derive). Every number is checked here: NaN, ±∞ and values out
+//! of range are rejected before any file is read or written.
+
+use std::path::PathBuf;
+
+use clap::builder::RangedU64ValueParser;
+use clap::{ArgGroup, Args, Parser, Subcommand};
+
+const ABOUT: &str = "Decentralized reactive collision avoidance for unicycle vehicles \
+(Lalish, Morgansen & Tsukamaki, ACC 2008): simulate scenarios, inspect collision cones, \
+reproduce the paper's figures.";
+
+const AFTER_HELP: &str = "\
+Examples:
+  deconflict reproduce --out out/reproduce
+      Re-run the paper's two simulations; writes fig5..fig9 (.svg, .png) and REPORT.md.
+  deconflict run scenarios/paper_random.toml --out out/random
+      Simulate a scenario file; writes trajectory.csv, metrics.json and figures.
+  deconflict run --initial states.csv --duration 30 --out out/mine
+      Simulate from a snapshot (CSV: id,x,y,heading,speed[,u_desired]).
+  deconflict bands states.csv
+      Print each vehicle's conflicting headings for a snapshot, as CSV.
+
+Units: lengths in the paper's units, time in s, angles in rad counter-clockwise from +x.
+Run `deconflict help <COMMAND>` for a command's options.";
+
+/// The `deconflict` command line.
+#[derive(Debug, Parser)]
+#[command(name = "deconflict", version, about = ABOUT, after_help = AFTER_HELP)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Simulate a scenario file or a snapshot; write trajectory.csv, metrics.json and figures
+    #[command(after_help = RUN_AFTER_HELP)]
+    Run(RunArgs),
+    /// Print every vehicle's conflicting headings (collision cones after union) for a snapshot
+    #[command(after_help = BANDS_AFTER_HELP)]
+    Bands(BandsArgs),
+    /// Re-run the paper's simulations: Figs. 5-9 and REPORT.md (paper claim vs measured)
+    #[command(after_help = REPRODUCE_AFTER_HELP)]
+    Reproduce(ReproduceArgs),
+}
+
+const RUN_AFTER_HELP: &str = "\
+Input is either a scenario file (TOML, see scenarios/README.md) or --initial STATES.csv, a
+snapshot with header id,x,y,heading,speed and an optional u_desired column (a constant desired
+turn rate; without it a vehicle follows the straight line along its initial heading, eq. (43)).
+
+Writes into DIR:
+  trajectory.csv   t,id,x,y,heading,u,u_desired,gamma_plus,gamma_minus,in_conflict
+                   (one row per vehicle per written instant)
+  metrics.json     min_separation, collisions, first_conflict_free_time, relapses,
+                   per-vehicle metrics, steps, dt, duration, policy, n, ...
+  trajectories.svg/.png, controls.svg/.png   (skipped for more than 200 vehicles)
+
+All input is checked before DIR is created: a bad file gives a one-line `error: ...` naming the
+file, line and field, and exit status 1 (a bad flag: 2). Vehicles starting closer than d_sep
+get a warning and the run goes on.";
+
+const BANDS_AFTER_HELP: &str = "\
+Prints CSV on stdout, one row per vehicle:
+  id,in_conflict,gamma_plus,gamma_minus,u,bands
+`bands` lists the headings that would put the vehicle in conflict, as lo:hi pairs separated by
+`;` (radians counter-clockwise from +x, lo in [0, 2pi), hi = lo + width, so hi may exceed 2pi);
+empty when no heading conflicts. u is the turn rate the law commands (u_d = the u_desired
+column, else 0: a path follower on its own line).";
+
+const REPRODUCE_AFTER_HELP: &str = "\
+Runs the paper's symmetric (Figs. 5-6) and random (Figs. 7-9) scenarios (embedded copies of
+scenarios/paper_symmetric.toml and scenarios/paper_random.toml), 100 further seeds of the random
+generator, and a Theorem 2 head-on check. Writes into DIR: fig5 ... fig9 (.svg and .png) and
+REPORT.md, a table of every claim the paper makes about its simulations beside what this run
+measured, with the tolerance used and pass/fail.";
+
+/// Arguments of `deconflict run`.
+#[derive(Debug, Args)]
+#[command(group(ArgGroup::new("input").required(true).args(["scenario", "initial"])))]
+pub struct RunArgs {
+    /// Scenario file (TOML; see scenarios/README.md)
+    #[arg(value_name = "SCENARIO.toml")]
+    pub scenario: Option<PathBuf>,
+
+    /// Start from a snapshot instead of a scenario (CSV: id,x,y,heading,speed[,u_desired])
+    #[arg(long, value_name = "STATES.csv", conflicts_with = "scenario")]
+    pub initial: Option<PathBuf>,
+
+    /// Output directory (created if missing; files of the same names are replaced)
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+
+    /// Simulated time, s [default: the scenario's; 20 with --initial]
+    #[arg(long, value_name = "SECONDS", value_parser = non_negative, allow_negative_numbers = true)]
+    pub duration: Option<f64>,
+
+    /// Time step, s [default: the scenario's; 0.01 with --initial]
+    #[arg(long, value_name = "SECONDS", value_parser = positive, allow_negative_numbers = true)]
+    pub dt: Option<f64>,
+
+    #[command(flatten)]
+    pub law: LawArgs,
+
+    /// Sensing range, units: vehicles react only to others closer than this [default: the
+    /// scenario's, else everyone senses everyone]
+    #[arg(long, value_name = "UNITS", value_parser = positive, allow_negative_numbers = true)]
+    pub sensing_range: Option<f64>,
+
+    #[command(flatten)]
+    pub threads: ThreadArgs,
+
+    /// Write every K-th instant to trajectory.csv (metrics use every instant)
+    #[arg(long, value_name = "K", default_value_t = 1,
+          value_parser = RangedU64ValueParser::<usize>::new().range(1..))]
+    pub record_every: usize,
+
+    /// Do not draw trajectories.svg/.png and controls.svg/.png
+    #[arg(long)]
+    pub no_plots: bool,
+}
+
+/// The law's parameters as flags (run and bands).
+#[derive(Debug, Args)]
+pub struct LawArgs {
+    /// d_sep: minimum allowed distance between vehicle centres, units [default: the
+    /// scenario's [params]; 2 with a snapshot]
+    #[arg(long, value_name = "UNITS", value_parser = positive, allow_negative_numbers = true)]
+    pub dsep: Option<f64>,
+
+    /// u_max: turn-rate limit, rad/s [default: the scenario's; 1 with a snapshot]
+    #[arg(long, value_name = "RAD_PER_S", value_parser = non_negative, allow_negative_numbers = true)]
+    pub umax: Option<f64>,
+
+    /// epsilon: width of the control function's transition band, rad [default: the
+    /// scenario's; 0.1 with a snapshot]
+    #[arg(long, value_name = "RAD", value_parser = positive, allow_negative_numbers = true)]
+    pub eps: Option<f64>,
+}
+
+/// `--threads`.
+#[derive(Debug, Args)]
+pub struct ThreadArgs {
+    /// Worker threads for the parallel stepping [default: all cores]. Results do not depend
+    /// on it
+    #[arg(long, value_name = "N",
+          value_parser = RangedU64ValueParser::<usize>::new().range(1..=1024))]
+    pub threads: Option<usize>,
+}
+
+/// Arguments of `deconflict bands`.
+#[derive(Debug, Args)]
+pub struct BandsArgs {
+    /// Snapshot (CSV: id,x,y,heading,speed[,u_desired])
+    #[arg(value_name = "STATES.csv")]
+    pub snapshot: PathBuf,
+
+    /// d_sep: minimum allowed distance between vehicle centres, units
+    #[arg(long, value_name = "UNITS", default_value_t = 2.0,
+          value_parser = positive, allow_negative_numbers = true)]
+    pub dsep: f64,
+
+    /// u_max: turn-rate limit, rad/s
+    #[arg(long, value_name = "RAD_PER_S", default_value_t = 1.0,
+          value_parser = non_negative, allow_negative_numbers = true)]
+    pub umax: f64,
+
+    /// epsilon: width of the control function's transition band, rad
+    #[arg(long, value_name = "RAD", default_value_t = 0.1,
+          value_parser = positive, allow_negative_numbers = true)]
+    pub eps: f64,
+
+    /// Sensing range, units [default: everyone senses everyone]
+    #[arg(long, value_name = "UNITS", value_parser = positive, allow_negative_numbers = true)]
+    pub sensing_range: Option<f64>,
+}
+
+/// Arguments of `deconflict reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Output directory (created if missing)
+    #[arg(long, value_name = "DIR", default_value = "out/reproduce")]
+    pub out: PathBuf,
+
+    #[command(flatten)]
+    pub threads: ThreadArgs,
+}
+
+fn number(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s:?} is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{s} is not a finite number"))
+    }
+}
+
+/// A finite number > 0.
+fn positive(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} must be > 0"))
+    }
+}
+
+/// A finite number ≥ 0.
+fn non_negative(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("{v} must be >= 0"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn the_command_line_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn numbers_must_be_finite_and_in_range() {
+        assert_eq!(positive("0.5"), Ok(0.5));
+        assert!(positive("0").is_err());
+        assert!(positive("nan").is_err());
+        assert!(positive("inf").is_err());
+        assert!(non_negative("-1").is_err());
+        assert_eq!(non_negative("0"), Ok(0.0));
+        assert!(number("x").is_err());
+    }
+}

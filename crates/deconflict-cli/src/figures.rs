@@ -1,0 +1,114 @@
+//! From simulation records to the plot crate's figures (field copies only).
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use deconflict_plot::{
+    draw_bands, draw_controls, draw_trajectories, BandsFigure, ControlsFigure, Track,
+    TrajectoryFigure,
+};
+use deconflict_sim::{Recording, World};
+
+use crate::output::OutDir;
+
+/// Vehicles are drawn as circles every this many seconds (Figs. 5 and 7).
+const CIRCLE_EVERY: f64 = 2.0;
+
+/// At most this many samples per vehicle go into a figure.
+pub const MAX_PLOT_SAMPLES: usize = 10_000;
+
+/// Recording stride that keeps a figure within [`MAX_PLOT_SAMPLES`] samples per vehicle.
+pub fn plot_stride(world: &World) -> usize {
+    world.total_steps().div_ceil(MAX_PLOT_SAMPLES).max(1)
+}
+
+/// One [`Track`] per vehicle; the desired path is drawn as long as the vehicle could fly in
+/// the run.
+pub fn tracks(world: &World, rec: &Recording) -> Vec<Track> {
+    let duration = world.settings().duration;
+    world
+        .vehicles()
+        .iter()
+        .zip(&rec.vehicles)
+        .map(|(v, s)| {
+            let length = v.start.speed * duration;
+            Track {
+                label: format!("vehicle {}", v.id),
+                t: rec.t.clone(),
+                x: s.x.clone(),
+                y: s.y.clone(),
+                heading: s.heading.clone(),
+                u: s.u.clone(),
+                u_desired: s.u_desired.clone(),
+                desired_path: if length > 0.0 {
+                    v.desired.path_segment(length)
+                } else {
+                    None
+                },
+            }
+        })
+        .collect()
+}
+
+/// Draws the trajectories (Fig. 5/7 style) to `DIR/stem.svg` and `DIR/stem.png`.
+pub fn trajectories(
+    out: &OutDir,
+    stem: &str,
+    title: &str,
+    tracks: &[Track],
+    circle_radius: f64,
+) -> Result<Vec<PathBuf>> {
+    let fig = TrajectoryFigure {
+        title,
+        tracks,
+        circle_radius,
+        circle_every: CIRCLE_EVERY,
+    };
+    draw_trajectories(&fig, &out.join(stem))?;
+    Ok(written(out, stem))
+}
+
+/// Draws u and u_d against time (Fig. 6/8 style).
+pub fn controls(
+    out: &OutDir,
+    stem: &str,
+    title: &str,
+    tracks: &[Track],
+    u_max: f64,
+) -> Result<Vec<PathBuf>> {
+    // The plot needs a positive scale; u_max = 0 (no turning at all) is drawn on ±1 rad/s.
+    let u_max = if u_max > 0.0 { u_max } else { 1.0 };
+    let fig = ControlsFigure {
+        title,
+        tracks,
+        u_max,
+    };
+    draw_controls(&fig, &out.join(stem))?;
+    Ok(written(out, stem))
+}
+
+/// Draws one vehicle's conflict bands and heading against time (Fig. 9 style).
+pub fn bands(
+    out: &OutDir,
+    stem: &str,
+    title: &str,
+    t: &[f64],
+    heading: &[f64],
+    bands: &[Vec<(f64, f64)>],
+) -> Result<Vec<PathBuf>> {
+    let fig = BandsFigure {
+        title,
+        t,
+        heading,
+        bands,
+    };
+    draw_bands(&fig, &out.join(stem))?;
+    Ok(written(out, stem))
+}
+
+fn written(out: &OutDir, stem: &str) -> Vec<PathBuf> {
+    vec![
+        out.join(&format!("{stem}.svg")),
+        out.join(&format!("{stem}.png")),
+    ]
+}

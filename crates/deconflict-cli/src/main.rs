@@ -1,0 +1,127 @@
+//! The `deconflict` command: glue between the command line and the libraries
+//! (`deconflict`, `deconflict-sim`, `deconflict-plot`). See `deconflict --help`.
+#![forbid(unsafe_code)]
+
+mod bands;
+mod cli;
+mod figures;
+mod output;
+mod reproduce;
+mod run;
+
+use std::io::ErrorKind;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::Parser;
+
+use crate::cli::{Cli, Command};
+
+fn main() -> ExitCode {
+    // A bug must still end in one line, not a backtrace.
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("error: internal error (please report): {info}");
+    }));
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => e.exit(), // --help, --version
+        Err(e) => {
+            eprintln!("{}", clap_one_line(&e.render().to_string()));
+            return ExitCode::from(2);
+        }
+    };
+    let result = match &cli.command {
+        Command::Run(args) => run::run(args),
+        Command::Bands(args) => bands::bands(args, &mut std::io::stdout().lock()),
+        Command::Reproduce(args) => reproduce::reproduce(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", one_line(&format!("{e:#}")));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// `deconflict bands ... | head` closing the pipe early is not an error.
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == ErrorKind::BrokenPipe)
+    })
+}
+
+/// A library message on one line. Multi-line parser reports — a position line, a source
+/// excerpt with carets, the message — become "position (`excerpt`): message".
+pub(crate) fn one_line(message: &str) -> String {
+    let mut text = Vec::new();
+    let mut excerpt = None;
+    for line in message.lines().map(str::trim).filter(|l| !l.is_empty()) {
+        if line.starts_with('|') {
+            continue; // gutter or caret line of an excerpt
+        }
+        match line.split_once(" | ") {
+            Some((number, code)) if number.chars().all(|c| c.is_ascii_digit()) => {
+                excerpt.get_or_insert(code.trim());
+            }
+            _ => text.push(line),
+        }
+    }
+    match (text.as_slice(), excerpt) {
+        ([], _) => message.trim().to_string(),
+        ([one], None) => one.to_string(),
+        ([one], Some(code)) => format!("{one} (`{code}`)"),
+        ([first, rest @ ..], None) => format!("{first}: {}", rest.join(" ")),
+        ([first, rest @ ..], Some(code)) => format!("{first} (`{code}`): {}", rest.join(" ")),
+    }
+}
+
+/// A clap usage error on one line: its text without blank lines, tips, usage and the help
+/// pointer, followed by where to find help.
+fn clap_one_line(rendered: &str) -> String {
+    let kept: Vec<&str> = rendered
+        .lines()
+        .map(str::trim)
+        .filter(|l| {
+            !l.is_empty()
+                && !l.starts_with("For more information")
+                && !l.starts_with("Usage:")
+                && !l.starts_with("tip:")
+        })
+        .collect();
+    format!("{} (see `deconflict --help`)", kept.join(" "))
+}
+
+/// A rayon pool of `threads` workers (default: all cores).
+pub(crate) fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .context("cannot start the worker threads")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parser_reports_fold_into_one_line() {
+        let toml = "TOML parse error at line 2, column 6\n  |\n2 | dt = nan\n  |      ^^^\nNaN must be a finite number > 0\n";
+        assert_eq!(
+            one_line(toml),
+            "TOML parse error at line 2, column 6 (`dt = nan`): NaN must be a finite number > 0"
+        );
+        assert_eq!(one_line("plain message"), "plain message");
+    }
+
+    #[test]
+    fn clap_errors_fold_into_one_line() {
+        let e = "error: invalid value 'nan' for '--dt <SECONDS>': nan is not a finite number\n\nFor more information, try '--help'.\n";
+        assert_eq!(
+            clap_one_line(e),
+            "error: invalid value 'nan' for '--dt <SECONDS>': nan is not a finite number (see `deconflict --help`)"
+        );
+    }
+}

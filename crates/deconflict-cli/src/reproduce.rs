@@ -1,0 +1,263 @@
+//! `deconflict reproduce`: the paper's two simulations, Figs. 5–9 and REPORT.md.
+
+use std::time::Instant;
+
+use anyhow::Result;
+use deconflict_sim::{
+    paper_claims, report_markdown, rounding_relapse_note, seed_sweep, sweep_collision_note,
+    world_bands, PaperRuns, Recording, RelapseCounter, RunEvidence, Scenario, SimError, World,
+};
+
+use crate::cli::ReproduceArgs;
+use crate::output::OutDir;
+use crate::{figures, one_line, thread_pool};
+
+/// Embedded so that `reproduce` works from any directory.
+const SYMMETRIC: &str = include_str!("../../../scenarios/paper_symmetric.toml");
+const RANDOM: &str = include_str!("../../../scenarios/paper_random.toml");
+const HEAD_ON: &str = include_str!("../../../scenarios/head_on.toml");
+
+/// Fig. 9 shows the "cyan vehicle": palette index 2.
+const CYAN: usize = 2;
+/// Further seeds of the random generator for claim (f).
+const OTHER_SEEDS: usize = 100;
+
+/// Runs `deconflict reproduce`.
+pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
+    let command = command_line();
+    let symmetric = parse(SYMMETRIC, "paper_symmetric")?;
+    let random = parse(RANDOM, "paper_random")?;
+    let head_on = parse(HEAD_ON, "head_on")?;
+    let mut w_sym = world(&symmetric)?;
+    let mut w_rand = world(&random)?;
+    let mut w_head = world(&head_on)?;
+    let seeds: Vec<u64> = (0..)
+        .filter(|&s| s != random.seed)
+        .take(OTHER_SEEDS)
+        .collect();
+    let pool = thread_pool(args.threads.threads)?;
+    let out = OutDir::create(&args.out)?;
+
+    let started = Instant::now();
+    let (rec_sym, rec_rand, bands, sweep, relapses) = pool
+        .install(|| -> Result<_, SimError> {
+            let mut relapses = [RelapseCounter::default(); 3];
+            let mut rec_sym = Recording::new(&w_sym, 1);
+            w_sym.run(|w| {
+                rec_sym.observe(w);
+                relapses[0].observe(w);
+                Ok(())
+            })?;
+            let mut rec_rand = Recording::new(&w_rand, 1);
+            let mut bands = Vec::new();
+            w_rand.run(|w| {
+                rec_rand.observe(w);
+                relapses[1].observe(w);
+                bands.push(world_bands(w, CYAN)?.bands);
+                Ok(())
+            })?;
+            w_head.run(|w| {
+                relapses[2].observe(w);
+                Ok(())
+            })?;
+            let sweep = seed_sweep(&random, &seeds)?;
+            Ok((rec_sym, rec_rand, bands, sweep, relapses))
+        })
+        .map_err(|e| anyhow::anyhow!("simulation failed: {}", one_line(&e.to_string())))?;
+    let simulated = started.elapsed().as_secs_f64();
+    let steps = w_sym.total_steps()
+        + w_rand.total_steps()
+        + w_head.total_steps()
+        + sweep.len() * w_rand.total_steps();
+
+    let params = symmetric.settings.params;
+    let radius = params.d_sep / 2.0;
+    let tracks_sym = figures::tracks(&w_sym, &rec_sym);
+    let tracks_rand = figures::tracks(&w_rand, &rec_rand);
+    figures::trajectories(
+        &out,
+        "fig5",
+        "Fig. 5: symmetric 6-vehicle collision avoidance",
+        &tracks_sym,
+        radius,
+    )?;
+    figures::controls(
+        &out,
+        "fig6",
+        "Fig. 6: control input u and desired control u_d (symmetric)",
+        &tracks_sym,
+        params.u_max,
+    )?;
+    figures::trajectories(
+        &out,
+        "fig7",
+        "Fig. 7: random 6-vehicle collision avoidance",
+        &tracks_rand,
+        radius,
+    )?;
+    figures::controls(
+        &out,
+        "fig8",
+        "Fig. 8: control input u and desired control u_d (random)",
+        &tracks_rand,
+        params.u_max,
+    )?;
+    figures::bands(
+        &out,
+        "fig9",
+        &format!(
+            "Fig. 9: collision cones seen by the cyan vehicle ({})",
+            tracks_rand[CYAN].label
+        ),
+        &rec_rand.t,
+        &rec_rand.vehicles[CYAN].heading,
+        &bands,
+    )?;
+
+    let head_start: Vec<_> = w_head.vehicles().iter().map(|v| v.start.position).collect();
+    let runs = PaperRuns {
+        params,
+        speed: w_sym.vehicles()[0].start.speed,
+        symmetric: RunEvidence {
+            recording: &rec_sym,
+            metrics: w_sym.metrics(),
+            relapses: relapses[0],
+        },
+        random: RunEvidence {
+            recording: &rec_rand,
+            metrics: w_rand.metrics(),
+            relapses: relapses[1],
+        },
+        random_seed: random.seed,
+        cyan: CYAN,
+        seeds: &sweep,
+        head_on: RunEvidence {
+            recording: &Recording::default(),
+            metrics: w_head.metrics(),
+            relapses: relapses[2],
+        },
+        head_on_separation: (head_start[1] - head_start[0]).length(),
+    };
+    let claims = paper_claims(&runs);
+    let mut notes = notes(&symmetric, &random, &seeds, &w_sym);
+    let d_min = deconflict::theorem2_min_separation(runs.speed, params.u_max, params.d_sep)?;
+    notes.extend(sweep_collision_note(&sweep, d_min));
+    notes.extend(rounding_relapse_note(&sweep));
+    let report = report_markdown(&command, &claims, &notes);
+    out.write("REPORT.md", report.as_bytes())?;
+    let total = started.elapsed().as_secs_f64();
+
+    let passed = claims.iter().filter(|c| c.pass).count();
+    println!(
+        "reproduce: {passed} of {} paper claims pass (details in {})",
+        claims.len(),
+        out.join("REPORT.md").display()
+    );
+    for c in &claims {
+        println!(
+            "  ({}) {:4}  {}  [tolerance: {}]",
+            c.id,
+            if c.pass { "pass" } else { "FAIL" },
+            c.measured,
+            c.tolerance
+        );
+    }
+    println!(
+        "  wrote {}: fig5 ... fig9 (.svg, .png), REPORT.md",
+        out.path().display()
+    );
+    println!(
+        "  simulated {} runs ({steps} steps) in {simulated:.2} s ({:.0} steps/s, {} threads); {total:.2} s in all",
+        3 + sweep.len(),
+        steps as f64 / simulated.max(1e-9),
+        pool.current_num_threads()
+    );
+    Ok(())
+}
+
+fn parse(text: &str, name: &str) -> Result<Scenario> {
+    Scenario::parse(text, name)
+        .map_err(|e| anyhow::anyhow!("embedded scenario {name}: {}", one_line(&e.to_string())))
+}
+
+fn world(s: &Scenario) -> Result<World> {
+    s.world()
+        .map_err(|e| anyhow::anyhow!("embedded scenario {}: {}", s.name, one_line(&e.to_string())))
+}
+
+/// The command as typed (program name normalised to `deconflict`).
+fn command_line() -> String {
+    let mut words = vec!["deconflict".to_string()];
+    words.extend(std::env::args().skip(1).map(|a| {
+        if !a.is_empty()
+            && a.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+".contains(c))
+        {
+            a
+        } else {
+            format!("'{}'", a.replace('\'', r"'\''"))
+        }
+    }));
+    words.join(" ")
+}
+
+fn notes(symmetric: &Scenario, random: &Scenario, seeds: &[u64], w_sym: &World) -> Vec<String> {
+    let p = symmetric.settings.params;
+    let s = &symmetric.settings;
+    let range = match (seeds.first(), seeds.last()) {
+        (Some(a), Some(b)) => format!("{a}–{b} except {}", random.seed),
+        _ => "none".into(),
+    };
+    vec![
+        format!(
+            "Runs: embedded copies of `scenarios/paper_symmetric.toml` and \
+             `scenarios/paper_random.toml` (seed {}), {} s at dt = {} s; the paper's parameters \
+             v = {}, d_sep = {}, u_max = {} rad/s, ε = {} rad, path following eq. (43) with \
+             k1 = 1, k2 = 5. Figures: `fig5` … `fig9` (`.svg`, `.png`) beside this file.",
+            random.seed,
+            s.duration,
+            s.dt,
+            w_sym.vehicles()[0].start.speed,
+            p.d_sep,
+            p.u_max,
+            p.epsilon
+        ),
+        "Conflict (Definition 2) and collision (Definition 1) are evaluated over all pairs at \
+         every instant t = 0, dt, …, T; \"conflict-free\" means no pair in conflict or \
+         collision, and a relapse is an instant after the first conflict-free one with a \
+         conflict or collision."
+            .into(),
+        "(d): in our runs the vehicles leave the symmetric conflict turning left (u = +u_max; \
+         ties go left, see the core crate's union docs), hold u ≈ 0 while γ⁺ ≈ ε/2, and the \
+         receding cones then release them toward u_d = −u_max; the paper's \"rise\" is read \
+         as |u| growing. The threshold 0.1 rad/s lies well above |u| in the quasi-steady phase \
+         and well below the released value (see `fig6`)."
+            .into(),
+        format!(
+            "(f): the other seeds are {range}, drawn by the same `random_conflicted` generator \
+             (every pair initially in conflict); a run that is never conflict-free counts as \
+             infinitely slow for the median."
+        ),
+        "(g): \"constrained\" means min(γ⁺, γ⁻) < ε, i.e. the control function is blending or \
+         saturated because a cone edge is near; instants where the vehicle is far from every \
+         cone (it flies u_d) say nothing about the quasi-steady state."
+            .into(),
+        "(h): the head-on check is an embedded copy of `scenarios/head_on.toml`.".into(),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_scenarios_parse() {
+        for (text, name) in [
+            (SYMMETRIC, "paper_symmetric"),
+            (RANDOM, "paper_random"),
+            (HEAD_ON, "head_on"),
+        ] {
+            world(&parse(text, name).unwrap()).unwrap();
+        }
+    }
+}

@@ -1,0 +1,248 @@
+//! `deconflict run`: load and check everything, then simulate and write the outputs.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use deconflict::Params;
+use deconflict_sim::{
+    read_snapshot, snapshot_vehicles, Recording, RunSummary, Scenario, Settings, SimError,
+    TrajectoryCsv, World,
+};
+
+use crate::cli::{LawArgs, RunArgs};
+use crate::figures;
+use crate::output::OutDir;
+use crate::{one_line, thread_pool};
+
+/// Figures are drawn for at most this many vehicles.
+pub const MAX_PLOTTED_VEHICLES: usize = 200;
+
+/// A checked input: a world ready to run.
+struct Loaded {
+    name: String,
+    source: PathBuf,
+    world: World,
+}
+
+/// Runs `deconflict run`.
+pub fn run(args: &RunArgs) -> Result<()> {
+    // Everything is validated here, before the output directory exists.
+    let Loaded {
+        name,
+        source,
+        mut world,
+    } = load(args)?;
+    let pool = thread_pool(args.threads.threads)?;
+    for w in world.warnings() {
+        eprintln!("warning: {}: {w}", source.display());
+    }
+    let n = world.vehicles().len();
+    let plots = !args.no_plots && n <= MAX_PLOTTED_VEHICLES;
+
+    let out = OutDir::create(&args.out)?;
+    let csv_file = out.pending("trajectory.csv")?;
+    let csv_path = csv_file.path().to_path_buf();
+    let mut csv = TrajectoryCsv::new(csv_file, args.record_every)
+        .with_context(|| format!("{}: cannot write", csv_path.display()))?;
+    let mut rec = Recording::new(&world, figures::plot_stride(&world));
+
+    let started = Instant::now();
+    pool.install(|| {
+        world.run(|w| {
+            csv.observe(w).map_err(|source| SimError::Io {
+                path: csv_path.clone(),
+                source,
+            })?;
+            if plots {
+                rec.observe(w);
+            }
+            Ok(())
+        })
+    })
+    .map_err(|e| anyhow::anyhow!("{}: {}", source.display(), one_line(&e.to_string())))?;
+    let elapsed = started.elapsed().as_secs_f64();
+
+    let rows = csv.rows();
+    csv.finish()
+        .with_context(|| format!("{}: cannot write", csv_path.display()))?
+        .commit()?;
+    let summary = RunSummary::of(&world, &name);
+    out.write("metrics.json", summary.to_json().as_bytes())?;
+
+    let mut figures_note = String::new();
+    if plots {
+        let p = world.settings().params;
+        let tracks = figures::tracks(&world, &rec);
+        let radius = world
+            .vehicles()
+            .iter()
+            .map(|v| v.radius)
+            .fold(0.0, f64::max);
+        figures::trajectories(
+            &out,
+            "trajectories",
+            &format!("{name}: trajectories"),
+            &tracks,
+            radius,
+        )?;
+        figures::controls(
+            &out,
+            "controls",
+            &format!("{name}: control inputs u and desired u_d"),
+            &tracks,
+            p.u_max,
+        )?;
+        figures_note.push_str(", trajectories.svg/.png, controls.svg/.png");
+    } else if args.no_plots {
+        figures_note.push_str(" (figures skipped: --no-plots)");
+    } else {
+        figures_note.push_str(&format!(
+            " (figures skipped: {n} vehicles, drawn for at most {MAX_PLOTTED_VEHICLES})"
+        ));
+    }
+
+    print_summary(
+        &summary,
+        elapsed,
+        pool.current_num_threads(),
+        out.path(),
+        rows,
+        &figures_note,
+    );
+    Ok(())
+}
+
+fn load(args: &RunArgs) -> Result<Loaded> {
+    match (&args.scenario, &args.initial) {
+        (Some(path), _) => load_scenario(path, args),
+        (None, Some(path)) => load_snapshot(path, args),
+        (None, None) => anyhow::bail!("give a SCENARIO.toml or --initial STATES.csv"),
+    }
+}
+
+fn load_scenario(path: &Path, args: &RunArgs) -> Result<Loaded> {
+    let mut scenario =
+        Scenario::load(path).map_err(|e| anyhow::anyhow!(one_line(&e.to_string())))?;
+    let s = &mut scenario.settings;
+    if let Some(d) = args.duration {
+        s.duration = d;
+    }
+    if let Some(dt) = args.dt {
+        s.dt = dt;
+    }
+    if let Some(r) = args.sensing_range {
+        s.sensing_range = Some(r);
+    }
+    s.params = law_params(&args.law, s.params)?;
+    let world = scenario
+        .world()
+        .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), one_line(&e.to_string())))?;
+    Ok(Loaded {
+        name: scenario.name.clone(),
+        source: path.to_path_buf(),
+        world,
+    })
+}
+
+fn load_snapshot(path: &Path, args: &RunArgs) -> Result<Loaded> {
+    let rows = read_snapshot(path).map_err(|e| anyhow::anyhow!(one_line(&e.to_string())))?;
+    let params = law_params(&args.law, Params::default())?;
+    let settings = Settings {
+        params,
+        dt: args.dt.unwrap_or(0.01),
+        duration: args.duration.unwrap_or(20.0),
+        sensing_range: args.sensing_range,
+    };
+    let world = World::new(settings, snapshot_vehicles(&rows, params.d_sep))
+        .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), one_line(&e.to_string())))?;
+    let name = path
+        .file_stem()
+        .map_or_else(|| "snapshot".into(), |s| s.to_string_lossy().into_owned());
+    Ok(Loaded {
+        name,
+        source: path.to_path_buf(),
+        world,
+    })
+}
+
+/// `base` with the flags' overrides, validated.
+pub fn law_params(law: &LawArgs, base: Params) -> Result<Params> {
+    let p = Params {
+        d_sep: law.dsep.unwrap_or(base.d_sep),
+        u_max: law.umax.unwrap_or(base.u_max),
+        epsilon: law.eps.unwrap_or(base.epsilon),
+        saturation: base.saturation,
+    };
+    p.validate().context("invalid --dsep, --umax or --eps")?;
+    Ok(p)
+}
+
+fn print_summary(
+    s: &RunSummary,
+    elapsed: f64,
+    threads: usize,
+    out: &Path,
+    rows: u64,
+    figures_note: &str,
+) {
+    let steps_per_s = if elapsed > 0.0 {
+        s.steps as f64 / elapsed
+    } else {
+        f64::INFINITY
+    };
+    println!(
+        "{}: {} vehicles, policy {}, d_sep {}, u_max {} rad/s, eps {} rad{}",
+        s.scenario,
+        s.n,
+        s.policy,
+        s.params.d_sep,
+        s.params.u_max,
+        s.params.epsilon,
+        if s.params.saturation == "symmetric" {
+            ""
+        } else {
+            " (asymmetric saturation, eq. (42))"
+        }
+    );
+    println!(
+        "  simulated      {} s at dt = {} s: {} steps in {:.3} s wall clock ({:.0} steps/s, {} threads)",
+        s.duration, s.dt, s.steps, elapsed, steps_per_s, threads
+    );
+    match (
+        s.min_separation,
+        s.min_separation_pair,
+        s.min_separation_time,
+    ) {
+        (Some(d), Some([a, b]), Some(t)) => println!(
+            "  min separation {d:.4} (vehicles {a} and {b} at t = {t:.2} s); d_sep = {}",
+            s.params.d_sep
+        ),
+        _ => println!("  min separation - (no two vehicles ever sensed each other)"),
+    }
+    println!(
+        "  collisions     {} ({} pairs, {:.3} pair-seconds inside d_sep)",
+        s.collisions,
+        s.collision_pairs.len(),
+        s.time_in_collision
+    );
+    match s.first_conflict_free_time {
+        Some(t) => println!(
+            "  conflict-free  from t = {t:.2} s; relapses into conflict after that: {}",
+            s.relapses
+        ),
+        None => println!("  conflict-free  never during the run"),
+    }
+    if !s.vehicles.is_empty() {
+        let mean =
+            s.vehicles.iter().map(|v| v.fraction_desired).sum::<f64>() / s.vehicles.len() as f64;
+        println!(
+            "  follows u_d    {:.1}% of the time (mean over vehicles)",
+            100.0 * mean
+        );
+    }
+    println!(
+        "  wrote          {}: trajectory.csv ({rows} rows), metrics.json{figures_note}",
+        out.display()
+    );
+}
