@@ -8,11 +8,13 @@
 #![warn(missing_docs)]
 
 mod bands;
+pub mod bench;
 mod desired;
 mod error;
 mod integrate;
 mod metrics;
 mod neighbours;
+mod orca;
 mod paper;
 mod policy;
 mod record;
@@ -27,6 +29,7 @@ pub use error::SimError;
 pub use integrate::advance;
 pub use metrics::{Collisions, Metrics, MinSeparation, PairObservation, VehicleMetrics};
 pub use neighbours::Grid;
+pub use orca::Orca;
 pub use paper::{
     control_release_time, follows_after_sign_change, max_u_spread, paper_claims,
     quasi_steady_gamma, report_markdown, rounding_relapse_note, seed_sweep, sweep_collision_note,
