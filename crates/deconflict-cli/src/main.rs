@@ -20,7 +20,8 @@ use crate::cli::{Cli, Command};
 fn main() -> ExitCode {
     // A bug must still end in one line, not a backtrace.
     std::panic::set_hook(Box::new(|info| {
-        eprintln!("error: internal error (please report): {info}");
+        let message = info.to_string().replace('\n', " ");
+        eprintln!("error: internal error (please report): {message}");
     }));
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -92,6 +93,13 @@ fn clap_one_line(rendered: &str) -> String {
         })
         .collect();
     format!("{} (see `deconflict --help`)", kept.join(" "))
+}
+
+/// Writes `text` to stdout; a reader that went away (`| head`) is not an error.
+pub(crate) fn print_out(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
 }
 
 /// A rayon pool of `threads` workers (default: all cores).

@@ -1,5 +1,6 @@
 //! `deconflict reproduce`: the paper's two simulations, Figs. 5–9 and REPORT.md.
 
+use std::fmt::Write as _;
 use std::time::Instant;
 
 use anyhow::Result;
@@ -10,7 +11,7 @@ use deconflict_sim::{
 
 use crate::cli::ReproduceArgs;
 use crate::output::OutDir;
-use crate::{figures, one_line, thread_pool};
+use crate::{figures, one_line, print_out, thread_pool};
 
 /// Embedded so that `reproduce` works from any directory.
 const SYMMETRIC: &str = include_str!("../../../scenarios/paper_symmetric.toml");
@@ -148,13 +149,16 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     let total = started.elapsed().as_secs_f64();
 
     let passed = claims.iter().filter(|c| c.pass).count();
-    println!(
+    let mut text = String::new();
+    let _ = writeln!(
+        text,
         "reproduce: {passed} of {} paper claims pass (details in {})",
         claims.len(),
         out.join("REPORT.md").display()
     );
     for c in &claims {
-        println!(
+        let _ = writeln!(
+            text,
             "  ({}) {:4}  {}  [tolerance: {}]",
             c.id,
             if c.pass { "pass" } else { "FAIL" },
@@ -162,16 +166,19 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
             c.tolerance
         );
     }
-    println!(
+    let _ = writeln!(
+        text,
         "  wrote {}: fig5 ... fig9 (.svg, .png), REPORT.md",
         out.path().display()
     );
-    println!(
+    let _ = writeln!(
+        text,
         "  simulated {} runs ({steps} steps) in {simulated:.2} s ({:.0} steps/s, {} threads); {total:.2} s in all",
         3 + sweep.len(),
         steps as f64 / simulated.max(1e-9),
         pool.current_num_threads()
     );
+    print_out(&text);
     Ok(())
 }
 
@@ -185,7 +192,8 @@ fn world(s: &Scenario) -> Result<World> {
         .map_err(|e| anyhow::anyhow!("embedded scenario {}: {}", s.name, one_line(&e.to_string())))
 }
 
-/// The command as typed (program name normalised to `deconflict`).
+/// The command as typed (program name normalised to `deconflict`), and the same through cargo
+/// from a source checkout.
 fn command_line() -> String {
     let mut words = vec!["deconflict".to_string()];
     words.extend(std::env::args().skip(1).map(|a| {
@@ -198,7 +206,11 @@ fn command_line() -> String {
             format!("'{}'", a.replace('\'', r"'\''"))
         }
     }));
-    words.join(" ")
+    let args = words[1..].join(" ");
+    format!(
+        "{}\n# or, from a source checkout:\ncargo run --release -p deconflict-cli -- {args}",
+        words.join(" ")
+    )
 }
 
 fn notes(symmetric: &Scenario, random: &Scenario, seeds: &[u64], w_sym: &World) -> Vec<String> {

@@ -1,5 +1,6 @@
 //! `deconflict run`: load and check everything, then simulate and write the outputs.
 
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -13,7 +14,7 @@ use deconflict_sim::{
 use crate::cli::{LawArgs, RunArgs};
 use crate::figures;
 use crate::output::OutDir;
-use crate::{one_line, thread_pool};
+use crate::{one_line, print_out, thread_pool};
 
 /// Figures are drawn for at most this many vehicles.
 pub const MAX_PLOTTED_VEHICLES: usize = 200;
@@ -186,12 +187,14 @@ fn print_summary(
     rows: u64,
     figures_note: &str,
 ) {
+    let mut text = String::new();
     let steps_per_s = if elapsed > 0.0 {
         s.steps as f64 / elapsed
     } else {
         f64::INFINITY
     };
-    println!(
+    let _ = writeln!(
+        text,
         "{}: {} vehicles, policy {}, d_sep {}, u_max {} rad/s, eps {} rad{}",
         s.scenario,
         s.n,
@@ -205,44 +208,54 @@ fn print_summary(
             " (asymmetric saturation, eq. (42))"
         }
     );
-    println!(
+    let _ = writeln!(
+        text,
         "  simulated      {} s at dt = {} s: {} steps in {:.3} s wall clock ({:.0} steps/s, {} threads)",
         s.duration, s.dt, s.steps, elapsed, steps_per_s, threads
     );
-    match (
+    let _ = match (
         s.min_separation,
         s.min_separation_pair,
         s.min_separation_time,
     ) {
-        (Some(d), Some([a, b]), Some(t)) => println!(
+        (Some(d), Some([a, b]), Some(t)) => writeln!(
+            text,
             "  min separation {d:.4} (vehicles {a} and {b} at t = {t:.2} s); d_sep = {}",
             s.params.d_sep
         ),
-        _ => println!("  min separation - (no two vehicles ever sensed each other)"),
-    }
-    println!(
+        _ => writeln!(
+            text,
+            "  min separation - (no two vehicles ever sensed each other)"
+        ),
+    };
+    let _ = writeln!(
+        text,
         "  collisions     {} ({} pairs, {:.3} pair-seconds inside d_sep)",
         s.collisions,
         s.collision_pairs.len(),
         s.time_in_collision
     );
-    match s.first_conflict_free_time {
-        Some(t) => println!(
+    let _ = match s.first_conflict_free_time {
+        Some(t) => writeln!(
+            text,
             "  conflict-free  from t = {t:.2} s; relapses into conflict after that: {}",
             s.relapses
         ),
-        None => println!("  conflict-free  never during the run"),
-    }
+        None => writeln!(text, "  conflict-free  never during the run"),
+    };
     if !s.vehicles.is_empty() {
         let mean =
             s.vehicles.iter().map(|v| v.fraction_desired).sum::<f64>() / s.vehicles.len() as f64;
-        println!(
+        let _ = writeln!(
+            text,
             "  follows u_d    {:.1}% of the time (mean over vehicles)",
             100.0 * mean
         );
     }
-    println!(
+    let _ = writeln!(
+        text,
         "  wrote          {}: trajectory.csv ({rows} rows), metrics.json{figures_note}",
         out.display()
     );
+    print_out(&text);
 }
