@@ -92,8 +92,10 @@ pub struct Metrics {
     min_separation: Option<MinSeparation>,
     collisions: Collisions,
     pair_set: BTreeSet<(u32, u32)>,
-    colliding_now: BTreeSet<(u32, u32)>,
-    colliding_next: BTreeSet<(u32, u32)>,
+    /// Pairs inside their separation at the last instant, sorted (a sorted Vec rather than
+    /// a set: dense starts can have 10⁵ colliding pairs, rebuilt every step).
+    colliding_now: Vec<(u32, u32)>,
+    colliding_next: Vec<(u32, u32)>,
     first_conflict_free_time: Option<f64>,
     relapses: usize,
     flown_time: f64,
@@ -156,15 +158,16 @@ impl Metrics {
                 if s.collisions_above > 0 {
                     let next = &mut self.colliding_next;
                     collision_partners(i, &mut |j| {
-                        next.insert((i as u32, j as u32));
+                        next.push((i as u32, j as u32));
                     });
                 }
             }
+            self.colliding_next.sort_unstable();
             for &p in &self.colliding_next {
-                if !self.colliding_now.contains(&p) {
+                if self.colliding_now.binary_search(&p).is_err() {
                     self.collisions.events += 1;
+                    self.pair_set.insert(p);
                 }
-                self.pair_set.insert(p);
             }
         }
         core::mem::swap(&mut self.colliding_now, &mut self.colliding_next);

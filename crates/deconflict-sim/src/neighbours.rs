@@ -115,6 +115,12 @@ impl Grid {
         }
     }
 
+    /// Point indices in cell order (row by row), increasing within a cell: a visiting order
+    /// in which consecutive points are spatial neighbours.
+    pub fn order(&self) -> &[u32] {
+        &self.order
+    }
+
     /// Heap bytes held.
     pub fn heap_bytes(&self) -> usize {
         4 * (self.starts.capacity() + self.order.capacity() + self.cell_of.capacity())

@@ -60,6 +60,8 @@ pub struct VehicleStep {
     pub collisions_above: u32,
     /// Number of vehicles sensed.
     pub sensed: u32,
+    /// Signed cross-track error from the desired path, if the desired controller has one.
+    pub cross_track: Option<f64>,
 }
 
 /// A running simulation.
@@ -90,6 +92,7 @@ struct Worker {
     scratch: Scratch,
     ids: Vec<u32>,
     sensed: Vec<Neighbour>,
+    out: Vec<VehicleStep>,
 }
 
 impl Worker {
@@ -99,6 +102,7 @@ impl Worker {
                 .map_err(|e| SimError::invalid("params", e.to_string()))?,
             ids: Vec::new(),
             sensed: Vec::new(),
+            out: Vec::new(),
         })
     }
 }
@@ -179,14 +183,9 @@ impl StepContext<'_> {
         if !vehicle.cooperative {
             fly_desired(&mut command, self.params.u_max, u_desired);
         }
-        Ok(observe(
-            i,
-            own,
-            self.velocities[i],
-            &w.ids,
-            &w.sensed,
-            command,
-        ))
+        let mut step = observe(i, own, self.velocities[i], &w.ids, &w.sensed, command);
+        step.cross_track = vehicle.desired.cross_track(own);
+        Ok(step)
     }
 }
 
@@ -390,6 +389,29 @@ impl World {
         }
         if chunks == 1 {
             ctx.decide_chunk(0, &mut self.steps, &mut self.workers[0])?;
+        } else if self.settings.sensing_range.is_some() {
+            // Visit vehicles cell by cell: consecutive vehicles sense nearly the same
+            // neighbours, so their states stay in cache (at 10⁶ vehicles a scan in index
+            // order misses the cache on almost every neighbour). Results go to per-worker
+            // buffers, then to their slots; each depends only on the snapshot, so the order
+            // of visiting changes no bit.
+            let order = self.grid.order();
+            self.workers[..chunks]
+                .par_iter_mut()
+                .zip(order.par_chunks(CHUNK))
+                .try_for_each(|(worker, indices)| -> Result<(), SimError> {
+                    worker.out.clear();
+                    for &i in indices {
+                        let step = ctx.decide_one(i as usize, worker)?;
+                        worker.out.push(step);
+                    }
+                    Ok(())
+                })?;
+            for (worker, indices) in self.workers.iter().zip(order.chunks(CHUNK)) {
+                for (step, &i) in worker.out.iter().zip(indices) {
+                    self.steps[i as usize] = *step;
+                }
+            }
         } else {
             self.steps
                 .par_chunks_mut(CHUNK)
@@ -429,7 +451,7 @@ impl World {
                     }
                 });
             },
-            |i| vehicles[i].desired.cross_track(&states[i]),
+            |i| steps[i].cross_track,
         );
         Ok(())
     }
@@ -491,6 +513,7 @@ fn observe(
         conflicted: false,
         collisions_above: 0,
         sensed: ids.len() as u32,
+        cross_track: None,
     };
     let mut nearest_sq = f64::INFINITY;
     for (&j, s) in ids.iter().zip(sensed) {
