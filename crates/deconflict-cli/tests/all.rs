@@ -274,6 +274,33 @@ mod determinism {
         assert!(one.0 == two.0, "trajectory.csv differs: 1 vs 2 threads");
         assert!(one.1 == two.1, "metrics.json differs: 1 vs 2 threads");
     }
+
+    #[test]
+    fn thread_count_does_not_change_the_bytes_of_a_parallel_run() {
+        // More vehicles than one work chunk of the world (512), so the steps really are split
+        // across threads.
+        let tmp = TempDir::new().unwrap();
+        let file = tmp.path().join("crowd.toml");
+        fs::write(
+            &file,
+            "duration = 0.5\nsensing_range = 10.0\nseed = 3\n\
+             [[generate]]\nkind = \"density\"\ncount = 1500\n",
+        )
+        .unwrap();
+        let bytes = |threads: &str| {
+            let out = tmp.path().join(threads);
+            let o = deconflict(&["run", s(&file), "--out", s(&out), "--threads", threads]);
+            assert_success(&o);
+            assert!(stdout(&o).contains("figures skipped"));
+            (
+                fs::read(out.join("trajectory.csv")).unwrap(),
+                fs::read(out.join("metrics.json")).unwrap(),
+            )
+        };
+        let (one, two) = (bytes("1"), bytes("2"));
+        assert!(one.0 == two.0, "trajectory.csv differs: 1 vs 2 threads");
+        assert!(one.1 == two.1, "metrics.json differs: 1 vs 2 threads");
+    }
 }
 
 mod bad_input {
