@@ -3,7 +3,8 @@
 //!
 //! ```text
 //! (a) Fig. 5   all conflicts resolved after a quarter second      first_conflict_free_time ≤ 0.3 s
-//! (b) Fig. 5/7 conflict- and collision-free from then on          relapses = 0, min separation ≥ d_sep
+//! (b) Fig. 5/7 conflict- and collision-free from then on          relapses = 0 (relative speed ≤ 1e−9 is 0),
+//!                                                                 min separation ≥ d_sep; also over 100 seeds
 //! (c) Fig. 6   identical control inputs for all six vehicles      max_t (max_i u − min_i u) ≤ 1e−9 rad/s
 //! (d) Fig. 6   receding cones let the control change at ≈ 8 s     first t > 1 s with |u_0| > 0.1 rad/s, 8 ± 1 s
 //! (e) Fig. 6   once u_d changes sign, u follows u_d               share of instants with u = u_d ≥ 99 %
@@ -109,7 +110,7 @@ pub struct PaperRuns<'a> {
     pub random_seed: u64,
     /// Index of the "cyan vehicle" of Fig. 9 in the random run.
     pub cyan: usize,
-    /// First conflict-free time of other seeds of the same generator.
+    /// Runs of other seeds of the same generator.
     pub seeds: &'a [SeedRun],
     /// Theorem 2 check: a head-on pair and its initial separation.
     pub head_on: RunEvidence<'a>,
@@ -349,7 +350,10 @@ pub fn rounding_relapse_note(seeds: &[SeedRun]) -> Option<String> {
     let only_raw: Vec<String> = seeds
         .iter()
         .filter(|r| r.relapses > 0 && r.floor_relapses == 0)
-        .map(|r| format!("seed {}: {} instants", r.seed, r.relapses))
+        .map(|r| {
+            let unit = if r.relapses == 1 { "instant" } else { "instants" };
+            format!("seed {}: {} {unit}", r.seed, r.relapses)
+        })
         .collect();
     (!only_raw.is_empty()).then(|| {
         format!(
