@@ -351,7 +351,11 @@ pub fn rounding_relapse_note(seeds: &[SeedRun]) -> Option<String> {
         .iter()
         .filter(|r| r.relapses > 0 && r.floor_relapses == 0)
         .map(|r| {
-            let unit = if r.relapses == 1 { "instant" } else { "instants" };
+            let unit = if r.relapses == 1 {
+                "instant"
+            } else {
+                "instants"
+            };
             format!("seed {}: {} {unit}", r.seed, r.relapses)
         })
         .collect();
