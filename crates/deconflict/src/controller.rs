@@ -155,14 +155,16 @@ impl Controller {
         let own_dir = Vec2::from_angle(own.heading);
         let mut separation_violations = 0;
         for (index, n) in neighbours.iter().enumerate() {
-            // One cheap test for the common case; the named error only on the slow path.
-            let plausible = n.position.is_finite()
-                && n.velocity.is_finite()
-                && n.heading.is_finite()
-                && n.speed.is_finite()
-                && n.speed >= 0.0
-                && n.d_sep.is_finite()
-                && n.d_sep > 0.0;
+            // One cheap test for the common case (a NaN or ∞ anywhere makes the sum NaN);
+            // the named error only on the slow path.
+            let sum = n.position.x
+                + n.position.y
+                + n.velocity.x
+                + n.velocity.y
+                + n.heading
+                + n.speed
+                + n.d_sep;
+            let plausible = (sum * 0.0 == 0.0) & (n.speed >= 0.0) & (n.d_sep > 0.0);
             if !plausible {
                 check_neighbour(n).map_err(|e| e.for_neighbour(index))?;
             }
