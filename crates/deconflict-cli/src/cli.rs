@@ -20,6 +20,8 @@ Examples:
       Simulate from a snapshot (CSV: id,x,y,heading,speed[,u_desired]).
   deconflict bands states.csv
       Print each vehicle's conflicting headings for a snapshot, as CSV.
+  deconflict bench --json out/bench.json
+      Measure control cost beside ORCA, step cost up to 10^6 vehicles, memory per vehicle.
 
 Units: lengths in the paper's units, time in s, angles in rad counter-clockwise from +x.
 Run `deconflict help <COMMAND>` for a command's options.";
@@ -45,6 +47,29 @@ pub enum Command {
     /// Re-run the paper's simulations: Figs. 5-9 and REPORT.md (paper claim vs measured)
     #[command(after_help = REPRODUCE_AFTER_HELP)]
     Reproduce(ReproduceArgs),
+    /// Measure: control cost beside ORCA, full step cost up to 10^6 vehicles, memory per vehicle
+    #[command(after_help = BENCH_AFTER_HELP)]
+    Bench(BenchArgs),
+}
+
+const BENCH_AFTER_HELP: &str = "\
+Prints one table: (a) per-vehicle control cost of the paper's law and of ORCA (dodgy_2d) on the
+same seeded neighbour lists, k = 5, 10, 30; (b) one full step (neighbour search + control +
+integration + metrics) at N = 10^3 ... 10^6 vehicles at ~10 within the 10-unit sensing range,
+on 1 and 2 threads; (c) resident memory per vehicle at the largest N; (d) an all-to-all step at
+N = 2000. Wall-clock numbers from this machine: build with --release. About a minute on 2 cores
+(--quick: a few seconds, smaller sizes).";
+
+/// `deconflict bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Also write the table as JSON to this file
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+
+    /// Small sizes only (a smoke test of the benchmark itself)
+    #[arg(long)]
+    pub quick: bool,
 }
 
 const RUN_AFTER_HELP: &str = "\

@@ -3,6 +3,7 @@
 #![forbid(unsafe_code)]
 
 mod bands;
+mod bench;
 mod cli;
 mod figures;
 mod output;
@@ -35,6 +36,7 @@ fn main() -> ExitCode {
         Command::Run(args) => run::run(args),
         Command::Bands(args) => bands::bands(args, &mut std::io::stdout().lock()),
         Command::Reproduce(args) => reproduce::reproduce(args),
+        Command::Bench(args) => bench::bench(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

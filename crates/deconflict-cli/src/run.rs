@@ -48,9 +48,19 @@ pub fn run(args: &RunArgs) -> Result<()> {
         .with_context(|| format!("{}: cannot write", csv_path.display()))?;
     let mut rec = Recording::new(&world, figures::plot_stride(&world));
 
+    // Progress on stderr (drawn only when stderr is a terminal, at most ~20 times a second).
+    let progress = indicatif::ProgressBar::new(world.total_steps() as u64 + 1);
+    progress.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta})",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
     let started = Instant::now();
     pool.install(|| {
         world.run(|w| {
+            progress.inc(1);
             csv.observe(w).map_err(|source| SimError::Io {
                 path: csv_path.clone(),
                 source,
@@ -62,6 +72,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         })
     })
     .map_err(|e| anyhow::anyhow!("{}: {}", source.display(), one_line(&e.to_string())))?;
+    progress.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
 
     let rows = csv.rows();
@@ -210,7 +221,7 @@ fn print_summary(
     );
     let _ = writeln!(
         text,
-        "  simulated      {} s at dt = {} s: {} steps in {:.3} s wall clock ({:.0} steps/s, {} threads)",
+        "  simulated      {} s at dt = {} s: {} steps in {:.3} s wall clock ({:.3} steps/s, {} threads)",
         s.duration, s.dt, s.steps, elapsed, steps_per_s, threads
     );
     let _ = match (
@@ -243,13 +254,11 @@ fn print_summary(
         ),
         None => writeln!(text, "  conflict-free  never during the run"),
     };
-    if !s.vehicles.is_empty() {
-        let mean =
-            s.vehicles.iter().map(|v| v.fraction_desired).sum::<f64>() / s.vehicles.len() as f64;
+    if s.n > 0 {
         let _ = writeln!(
             text,
             "  follows u_d    {:.1}% of the time (mean over vehicles)",
-            100.0 * mean
+            100.0 * s.vehicle_means.fraction_desired
         );
     }
     let _ = writeln!(

@@ -596,3 +596,36 @@ mod reproduce {
         assert!(stdout(&o).contains("paper claims pass"), "{}", stdout(&o));
     }
 }
+
+mod bench {
+    use super::*;
+
+    #[test]
+    fn quick_bench_prints_the_table_and_writes_the_documented_json() {
+        let dir = TempDir::new().unwrap();
+        let json = dir.path().join("bench.json");
+        let o = deconflict(&["bench", "--quick", "--json", s(&json)]);
+        assert_success(&o);
+        let out = stdout(&o);
+        assert!(out.contains("ORCA"), "{out}");
+        let v: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(&json).unwrap()).unwrap();
+        let ks: Vec<u64> = v["control"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["k"].as_u64().unwrap())
+            .collect();
+        assert_eq!(ks, [5, 10, 30]);
+        for c in v["control"].as_array().unwrap() {
+            assert!(c["deconflict_ns_per_vehicle"].as_f64().unwrap() > 0.0);
+            assert!(c["orca_ns_per_vehicle"].as_f64().unwrap() > 0.0);
+        }
+        for st in v["step"].as_array().unwrap() {
+            assert!(st["n"].as_u64().unwrap() > 0);
+            assert!(st["threads"].as_u64().unwrap() >= 1);
+            assert!(st["seconds_per_step"].as_f64().unwrap() > 0.0);
+        }
+        assert!(v.get("bytes_per_vehicle").is_some());
+    }
+}

@@ -28,7 +28,8 @@ fn control(c: &mut Criterion) {
             b.iter(|| {
                 let (own, s) = &lists[i % lists.len()];
                 i += 1;
-                orca.avoiding_velocity(&mut agents, own, own.velocity(), s, 0.01).x
+                orca.avoiding_velocity(&mut agents, own, own.velocity(), s, 0.01)
+                    .x
             })
         });
     }
@@ -53,7 +54,9 @@ fn neighbours(c: &mut Criterion) {
     let range = 10.0;
     let side = (n as f64 * core::f64::consts::PI * range * range / 10.0).sqrt();
     let mut rng = SplitMix64::new(5);
-    let pts: Vec<Vec2> = (0..n).map(|_| Vec2::new(rng.range(0.0, side), rng.range(0.0, side))).collect();
+    let pts: Vec<Vec2> = (0..n)
+        .map(|_| Vec2::new(rng.range(0.0, side), rng.range(0.0, side)))
+        .collect();
     let mut group = c.benchmark_group("fixed_radius_pairs_100k");
     group.sample_size(10);
     let mut grid = Grid::new();
@@ -75,7 +78,10 @@ fn neighbours(c: &mut Criterion) {
             let tree = rstar::RTree::bulk_load(pts.iter().map(|p| [p.x, p.y]).collect());
             let mut pairs = 0usize;
             for p in &pts {
-                pairs += tree.locate_within_distance([p.x, p.y], range * range).count() - 1;
+                pairs += tree
+                    .locate_within_distance([p.x, p.y], range * range)
+                    .count()
+                    - 1;
             }
             pairs
         })

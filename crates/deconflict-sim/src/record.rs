@@ -224,8 +224,11 @@ pub struct RunSummary {
     pub min_separation_time: Option<f64>,
     /// Entries into collision (Definition 1), counted per pair and entry.
     pub collisions: usize,
-    /// Distinct pairs (ids) that were ever in collision.
+    /// Distinct pairs (ids) that were ever in collision, the first
+    /// [`RunSummary::MAX_LISTED`] in order (all of them unless `collision_pair_count` is larger).
     pub collision_pairs: Vec<[u32; 2]>,
+    /// Number of distinct pairs ever in collision.
+    pub collision_pair_count: usize,
     /// Pair-seconds spent in collision.
     pub time_in_collision: f64,
     /// First instant with no conflict and no collision, s (`null` if never).
@@ -234,8 +237,11 @@ pub struct RunSummary {
     pub relapses: usize,
     /// Flown time, s.
     pub flown_time: f64,
-    /// Per-vehicle metrics.
+    /// Per-vehicle metrics, for runs of at most [`RunSummary::MAX_LISTED`] vehicles (larger
+    /// runs would make a file of hundreds of MB; see `vehicle_means`).
     pub vehicles: Vec<VehicleMetrics>,
+    /// Means over all vehicles of the per-vehicle metrics (every run).
+    pub vehicle_means: VehicleMeans,
     /// Warnings about the initial configuration.
     pub warnings: Vec<String>,
 }
@@ -271,21 +277,76 @@ impl RunSummary {
             min_separation_pair: min.map(|s| s.pair),
             min_separation_time: min.map(|s| s.time),
             collisions: collisions.events,
-            collision_pairs: collisions.pairs.clone(),
+            collision_pairs: collisions
+                .pairs
+                .iter()
+                .take(Self::MAX_LISTED)
+                .copied()
+                .collect(),
+            collision_pair_count: collisions.pairs.len(),
             time_in_collision: collisions.time_inside,
             first_conflict_free_time: m.first_conflict_free_time(),
             relapses: m.relapses(),
             flown_time: m.flown_time(),
-            vehicles: m.vehicles().to_vec(),
+            vehicles: if m.vehicles().len() <= Self::MAX_LISTED {
+                m.vehicles().to_vec()
+            } else {
+                Vec::new()
+            },
+            vehicle_means: VehicleMeans::of(m.vehicles()),
             warnings: world.warnings().to_vec(),
         }
     }
+
+    /// Longest list written out in full (vehicles, collision pairs).
+    pub const MAX_LISTED: usize = 10_000;
 
     /// Pretty-printed JSON with a trailing newline.
     pub fn to_json(&self) -> String {
         let mut s = serde_json::to_string_pretty(self).expect("a RunSummary always serializes");
         s.push('\n');
         s
+    }
+}
+
+/// Means over vehicles of the per-vehicle metrics (`None` where no vehicle has the metric).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct VehicleMeans {
+    /// Time in conflict, s.
+    pub time_in_conflict: f64,
+    /// Fraction of time flying u_d.
+    pub fraction_desired: f64,
+    /// ∫u² dt, rad²/s.
+    pub control_effort: f64,
+    /// Sign changes of u per second.
+    pub sign_changes_per_second: f64,
+    /// Mean |cross-track error|, units.
+    pub mean_cross_track: Option<f64>,
+    /// Extra path length, units.
+    pub extra_path_length: Option<f64>,
+}
+
+impl VehicleMeans {
+    fn of(v: &[VehicleMetrics]) -> Self {
+        let mean = |f: &dyn Fn(&VehicleMetrics) -> f64| {
+            if v.is_empty() {
+                0.0
+            } else {
+                v.iter().map(f).sum::<f64>() / v.len() as f64
+            }
+        };
+        let mean_opt = |f: &dyn Fn(&VehicleMetrics) -> Option<f64>| {
+            let vals: Vec<f64> = v.iter().filter_map(f).collect();
+            (!vals.is_empty()).then(|| vals.iter().sum::<f64>() / vals.len() as f64)
+        };
+        VehicleMeans {
+            time_in_conflict: mean(&|m| m.time_in_conflict),
+            fraction_desired: mean(&|m| m.fraction_desired),
+            control_effort: mean(&|m| m.control_effort),
+            sign_changes_per_second: mean(&|m| m.sign_changes_per_second),
+            mean_cross_track: mean_opt(&|m| m.mean_cross_track),
+            extra_path_length: mean_opt(&|m| m.extra_path_length),
+        }
     }
 }
 

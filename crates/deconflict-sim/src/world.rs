@@ -528,7 +528,13 @@ fn observe(
                 step.collisions_above += 1;
             }
         } else if !step.conflicted {
-            step.conflicted = deconflict::conflict_relative(r, own_velocity - s.velocity, s.d_sep);
+            // Two vehicles flying parallel at equal speed differ in velocity by rounding
+            // (e.g. headings ψ and ψ + 2π), ~1e-16: Definition 2 would see a "conflict"
+            // 10¹⁶ s ahead. Relative speeds below 1e-12 of the speeds count as zero.
+            let v = own_velocity - s.velocity;
+            let floor = 1e-24 * (own_velocity.length_squared() + s.velocity.length_squared());
+            step.conflicted =
+                v.length_squared() > floor && deconflict::conflict_relative(r, v, s.d_sep);
         }
     }
     step.nearest = nearest_sq.sqrt();

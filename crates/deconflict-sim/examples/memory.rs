@@ -1,0 +1,10 @@
+//! Resident bytes per vehicle of a world of N vehicles after two steps: `memory N`.
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let n: usize = std::env::args()
+        .nth(1)
+        .unwrap_or("1000000".into())
+        .parse()?;
+    let per = deconflict_sim::bench::bytes_per_vehicle(n)?;
+    println!("n = {n}: {per:?} bytes per vehicle");
+    Ok(())
+}
