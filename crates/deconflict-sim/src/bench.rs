@@ -199,7 +199,7 @@ pub fn bytes_per_vehicle(n: usize) -> Result<Option<f64>, SimError> {
 /// The default report: k = 5, 10, 30; n = 10³ … 10⁶ on 1 and 2 threads; memory at 10⁶.
 /// `quick` shrinks everything for a smoke test.
 pub fn run_report(quick: bool) -> Result<BenchReport, SimError> {
-    let (cases, rounds) = if quick { (200, 2) } else { (2000, 10) };
+    let (cases, rounds) = if quick { (256, 4) } else { (256, 200) };
     let control = [5, 10, 30]
         .iter()
         .map(|&k| control_cost(k, cases, rounds))

@@ -76,6 +76,7 @@ pub struct Controller {
     own_heading: f64,
     cones: Vec<FastArc>,
     united: Vec<FastArc>,
+    keys: Vec<u128>,
 }
 
 impl Controller {
@@ -87,6 +88,7 @@ impl Controller {
             own_heading: 0.0,
             cones: Vec::new(),
             united: Vec::new(),
+            keys: Vec::new(),
         })
     }
 
@@ -201,9 +203,7 @@ impl Controller {
 
     fn finish(&mut self, u_desired: f64, separation_violations: usize) -> Result<Decision, Error> {
         let (u_desired_sat, desired_limited) = self.params.saturate_desired(u_desired)?;
-        self.united.clear();
-        self.united.extend_from_slice(&self.cones);
-        let gammas = fast_gammas(&mut self.united);
+        let gammas = fast_gammas(&self.cones, &mut self.keys, &mut self.united);
         let (u, piece) = control_function_piece(
             gammas.gamma_plus,
             gammas.gamma_minus,

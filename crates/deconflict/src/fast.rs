@@ -268,9 +268,20 @@ pub(crate) fn push_cone(
     cone.inside_separation
 }
 
-/// Unites `arcs` (in place) and computes γ± by the rules of [`united_gammas`](crate::united_gammas).
-pub(crate) fn fast_gammas(arcs: &mut Vec<FastArc>) -> Gammas {
-    if arcs.is_empty() {
+/// Unites `cones` into `arcs` and computes γ± by the rules of
+/// [`united_gammas`](crate::united_gammas). `keys` is scratch space.
+///
+/// The arcs are ordered by sorting integer keys (start's bits, then position in `cones`):
+/// starts are non-negative, so their IEEE bits order like the values, and integer keys sort
+/// several times faster than the 56-byte arcs with a float comparator. Ties in start keep
+/// the input order, i.e. sensed-vehicle order, as the reference's tie-break by source does.
+pub(crate) fn fast_gammas(
+    cones: &[FastArc],
+    keys: &mut Vec<u128>,
+    arcs: &mut Vec<FastArc>,
+) -> Gammas {
+    arcs.clear();
+    if cones.is_empty() {
         return Gammas {
             gamma_plus: PI,
             gamma_minus: PI,
@@ -279,35 +290,27 @@ pub(crate) fn fast_gammas(arcs: &mut Vec<FastArc>) -> Gammas {
             minus_source: None,
         };
     }
-    // Ties in `start` are broken by `end` then source so the order is total and the result
-    // independent of the input order. Starts are finite, in [0, 4): plain comparisons.
-    arcs.sort_unstable_by(|a, b| {
-        a.start
-            .partial_cmp(&b.start)
-            .unwrap_or(core::cmp::Ordering::Equal)
-            .then(
-                a.end
-                    .partial_cmp(&b.end)
-                    .unwrap_or(core::cmp::Ordering::Equal),
-            )
-            .then(a.start_source.cmp(&b.start_source))
-    });
-    let mut len = 0;
-    for i in 0..arcs.len() {
-        let arc = arcs[i];
-        if len > 0 && arc.start <= arcs[len - 1].end + MERGE_TOLERANCE {
-            let last = &mut arcs[len - 1];
-            if arc.end > last.end {
-                last.end = arc.end;
-                last.hi = arc.hi;
-                last.end_source = arc.end_source;
+    keys.clear();
+    keys.extend(
+        cones
+            .iter()
+            .enumerate()
+            .map(|(i, a)| (u128::from(a.start.to_bits()) << 64) | i as u128),
+    );
+    keys.sort_unstable();
+    for &key in keys.iter() {
+        let arc = cones[key as u64 as usize];
+        match arcs.last_mut() {
+            Some(last) if arc.start <= last.end + MERGE_TOLERANCE => {
+                if arc.end > last.end {
+                    last.end = arc.end;
+                    last.hi = arc.hi;
+                    last.end_source = arc.end_source;
+                }
             }
-        } else {
-            arcs[len] = arc;
-            len += 1;
+            _ => arcs.push(arc),
         }
     }
-    arcs.truncate(len);
     let mut swallowed = 0;
     while swallowed + 1 < arcs.len() {
         let first = arcs[swallowed];
