@@ -629,3 +629,36 @@ mod bench {
         assert!(v.get("bytes_per_vehicle").is_some());
     }
 }
+
+mod scale {
+    use super::*;
+
+    /// The scale scenarios parse and run; the 10⁶-vehicle one is cut to one step here (its
+    /// full second is a command, see docs/performance.md).
+    #[test]
+    fn scale_scenarios_run_with_a_thinned_record() {
+        let tmp = TempDir::new().unwrap();
+        for (name, duration) in [("ten_thousand", "0.05"), ("million", "0.01")] {
+            let file = scenarios_dir().join("scale").join(format!("{name}.toml"));
+            let out = tmp.path().join(name);
+            let o = deconflict(&[
+                "run",
+                s(&file),
+                "--duration",
+                duration,
+                "--record-every",
+                "1000",
+                "--out",
+                s(&out),
+            ]);
+            assert_success(&o);
+            let csv = fs::read_to_string(out.join("trajectory.csv")).unwrap();
+            assert!(csv
+                .starts_with("t,id,x,y,heading,u,u_desired,gamma_plus,gamma_minus,in_conflict\n"));
+            let m: serde_json::Value =
+                serde_json::from_str(&fs::read_to_string(out.join("metrics.json")).unwrap())
+                    .unwrap();
+            assert!(m["n"].as_u64().unwrap() >= 10_000);
+        }
+    }
+}
