@@ -8,7 +8,7 @@
 
 use crate::cone::heading_cone;
 use crate::error::{check, Error};
-use crate::fast::{fast_gammas, push_cone, tagged, FastArc, Neighbour};
+use crate::fast::{fast_gammas, push_cone, tagged, unite, FastArc, Neighbour};
 use crate::geometry::Vec2;
 use crate::law::{control_function_piece, Piece};
 use crate::params::Params;
@@ -228,8 +228,13 @@ impl Controller {
 
     /// The united cones of the last call, as radian offsets from the own heading then, in
     /// increasing start (the arc containing the own heading, if any, last).
-    pub fn united(&self) -> impl Iterator<Item = UnitedArc> + '_ {
-        self.united.iter().map(|a| a.united())
+    ///
+    /// Computed on demand: a conflict-free call finds γ± without uniting (see
+    /// `fast_gammas`), so the union is a diagnostic that costs only when asked for.
+    pub fn united(&self) -> Vec<UnitedArc> {
+        let (mut keys, mut arcs) = (Vec::new(), Vec::new());
+        unite(&self.cones, &mut keys, &mut arcs);
+        arcs.iter().map(|a| a.united()).collect()
     }
 }
 

@@ -268,13 +268,12 @@ pub(crate) fn push_cone(
     cone.inside_separation
 }
 
-/// Unites `cones` into `arcs` and computes γ± by the rules of
-/// [`united_gammas`](crate::united_gammas). `keys` is scratch space.
+/// Computes γ± of `cones` by the rules of [`united_gammas`](crate::united_gammas).
 ///
-/// The arcs are ordered by sorting integer keys (start's bits, then position in `cones`):
-/// starts are non-negative, so their IEEE bits order like the values, and integer keys sort
-/// several times faster than the 56-byte arcs with a float comparator. Ties in start keep
-/// the input order, i.e. sensed-vehicle order, as the reference's tie-break by source does.
+/// When no arc contains the own heading, the free gap around it is bounded by the smallest
+/// start and the largest end, whatever the union looks like: γ± cost O(k) and no sort. The
+/// union is built (into `arcs`, with `keys` as scratch) only in conflict, and on the rare
+/// boundary cases where the merge tolerance or a full-circle arc could change the answer.
 pub(crate) fn fast_gammas(
     cones: &[FastArc],
     keys: &mut Vec<u128>,
@@ -290,6 +289,41 @@ pub(crate) fn fast_gammas(
             minus_source: None,
         };
     }
+    let (mut first, mut last) = (&cones[0], &cones[0]);
+    let mut simple = true;
+    for a in cones {
+        // Containing the heading, or (nearly) the whole circle: needs the union.
+        simple &= a.end <= 4.0 && a.end - a.start < 4.0 - MERGE_TOLERANCE;
+        if a.start < first.start {
+            first = a;
+        }
+        if a.end > last.end {
+            last = a;
+        }
+    }
+    // A gap around the heading narrower than the merge tolerance is united away.
+    if simple && first.start + 4.0 > last.end + MERGE_TOLERANCE {
+        return Gammas {
+            gamma_plus: cw(last.hi),
+            gamma_minus: ccw(first.lo),
+            situation: Situation::Free,
+            plus_source: Some(last.end_source),
+            minus_source: Some(first.start_source),
+        };
+    }
+    unite(cones, keys, arcs);
+    gammas_of_united(arcs)
+}
+
+/// Unites `cones` into disjoint `arcs` in increasing start (the one containing the own
+/// heading, if any, last). `keys` is scratch space.
+///
+/// The arcs are ordered by sorting integer keys (start's bits, then position in `cones`):
+/// starts are non-negative, so their IEEE bits order like the values, and integer keys sort
+/// several times faster than the 56-byte arcs with a float comparator. Ties in start keep
+/// the input order, i.e. sensed-vehicle order, as the reference's tie-break by source does.
+pub(crate) fn unite(cones: &[FastArc], keys: &mut Vec<u128>, arcs: &mut Vec<FastArc>) {
+    arcs.clear();
     keys.clear();
     keys.extend(
         cones
@@ -326,7 +360,10 @@ pub(crate) fn fast_gammas(
         swallowed += 1;
     }
     arcs.drain(..swallowed);
+}
 
+/// γ± from united arcs (non-empty), by the rules of [`united_gammas`](crate::united_gammas).
+fn gammas_of_united(arcs: &[FastArc]) -> Gammas {
     let last = arcs[arcs.len() - 1];
     if last.end - last.start >= 4.0 - MERGE_TOLERANCE {
         return Gammas {

@@ -50,5 +50,26 @@ proptest! {
         let states: Vec<VehicleState> = sensed.iter().map(|s| s.state).collect();
         let via_states = controller.decide(&own, 0.2, &states).unwrap().gammas;
         prop_assert_eq!(via_states, fast);
+        // The united arcs (built on demand) cover exactly the headings some cone covers,
+        // away from edges (1e-6 rad, as in cone_membership).
+        let cones: Vec<_> = controller.cones().collect();
+        let united = controller.united();
+        for k in 0..720 {
+            let offset = k as f64 * std::f64::consts::TAU / 720.0 + 1e-4;
+            let psi = heading + offset;
+            let near_edge = cones.iter().any(|c| {
+                let lo = deconflict::wrap_to_tau(psi - c.arc.lo);
+                lo < 1e-6 || (lo - c.arc.width).abs() < 1e-6
+            });
+            if near_edge {
+                continue;
+            }
+            let in_cone = cones.iter().any(|c| c.arc.contains(psi));
+            let in_united = united.iter().any(|u| {
+                let x = offset;
+                (x > u.start && x < u.end) || (x + std::f64::consts::TAU > u.start && x + std::f64::consts::TAU < u.end)
+            });
+            prop_assert_eq!(in_cone, in_united, "offset {} cones {:?} united {:?}", offset, cones, united);
+        }
     }
 }
