@@ -154,6 +154,7 @@ impl Controller {
         neighbours: &[Neighbour],
     ) -> Result<Decision, Error> {
         self.begin(own)?;
+        self.reserve(neighbours.len());
         let own_dir = Vec2::from_angle(own.heading);
         let mut separation_violations = 0;
         for (index, n) in neighbours.iter().enumerate() {
@@ -174,6 +175,15 @@ impl Controller {
                 usize::from(push_cone(own, own_dir, n, index, &mut self.cones));
         }
         self.finish(u_desired, separation_violations)
+    }
+
+    /// Room for the most arcs k neighbours can give (4 each, see `Cone`), so that buffer
+    /// sizes depend only on the largest k seen, not on the geometry of each call.
+    fn reserve(&mut self, k: usize) {
+        let arcs = 4 * k;
+        self.cones.reserve(arcs.saturating_sub(self.cones.len()));
+        self.united.reserve(arcs.saturating_sub(self.united.len()));
+        self.keys.reserve(arcs.saturating_sub(self.keys.len()));
     }
 
     fn begin(&mut self, own: &VehicleState) -> Result<(), Error> {

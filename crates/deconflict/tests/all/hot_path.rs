@@ -73,3 +73,48 @@ proptest! {
         }
     }
 }
+
+/// The controller can move to and be shared between threads (embedding contract).
+#[test]
+fn controller_is_send_and_sync() {
+    fn assert_send_sync<T: Send + Sync>() {}
+    assert_send_sync::<Controller>();
+    assert_send_sync::<deconflict::Decision>();
+}
+
+/// After a first call with k neighbours, further calls with up to k neighbours allocate
+/// nothing (counted by this test binary's allocator, on this thread only).
+#[test]
+fn steady_state_calls_do_not_allocate() {
+    let own = VehicleState::new(0.0, 0.0, 0.3, 1.0).unwrap();
+    let others: Vec<Neighbour> = (0..12)
+        .map(|i| {
+            let a = i as f64 * 0.5;
+            let s = VehicleState::new(6.0 * a.cos(), 6.0 * a.sin(), a + 3.0, 1.0).unwrap();
+            Neighbour::from_state(&s, 2.0)
+        })
+        .collect();
+    let mut controller = Controller::new(Params::default()).unwrap();
+    controller.decide_neighbours(&own, 0.0, &others).unwrap();
+    let before = crate::support::allocations_on_this_thread();
+    let mut conflicts = 0;
+    for k in 0..=others.len() {
+        for heading in [0.3, 2.0, 4.0] {
+            let own = own.with_heading(heading);
+            let d = controller
+                .decide_neighbours(&own, 0.1, &others[..k])
+                .unwrap();
+            conflicts += usize::from(d.in_conflict());
+        }
+    }
+    let after = crate::support::allocations_on_this_thread();
+    assert!(
+        conflicts > 0,
+        "the calls should exercise the conflict path too"
+    );
+    assert_eq!(
+        after - before,
+        0,
+        "allocations in steady-state control calls"
+    );
+}
