@@ -78,8 +78,17 @@ pub struct World {
     metrics: Metrics,
     warnings: Vec<String>,
     workers: Vec<Worker>,
-    /// v e(ψ) of every vehicle this step: one `sin_cos` per vehicle, not per pair.
-    velocities: Vec<Vec2>,
+    /// Per-vehicle quantities of this step computed before the neighbour pass.
+    pre: Vec<Pre>,
+}
+
+/// What the neighbour pass needs of every vehicle, computed once per step in vehicle order.
+#[derive(Clone, Copy, Debug, Default)]
+struct Pre {
+    /// v e(ψ).
+    velocity: Vec2,
+    /// The desired controller's u_d (unsaturated).
+    u_desired: f64,
 }
 
 /// Vehicles per parallel work item. Each item keeps its own [`Worker`] across steps, so
@@ -110,7 +119,7 @@ impl Worker {
 /// The read-only snapshot every vehicle decides from.
 struct StepContext<'a> {
     states: &'a [VehicleState],
-    velocities: &'a [Vec2],
+    pre: &'a [Pre],
     vehicles: &'a [Vehicle],
     grid: &'a Grid,
     policy: &'a dyn Avoidance,
@@ -156,12 +165,12 @@ impl StepContext<'_> {
         }
         w.sensed.clear();
         let ri = vehicles[i].radius;
-        let velocities = self.velocities;
+        let pre = self.pre;
         w.sensed.extend(w.ids.iter().map(|&j| {
             let s = &states[j as usize];
             Neighbour {
                 position: s.position,
-                velocity: velocities[j as usize],
+                velocity: pre[j as usize].velocity,
                 speed: s.speed,
                 heading: s.heading,
                 d_sep: ri + vehicles[j as usize].radius,
@@ -169,7 +178,7 @@ impl StepContext<'_> {
         }));
         let vehicle = &vehicles[i];
         let t = self.t;
-        let u_desired = vehicle.desired.desired(own, t);
+        let u_desired = self.pre[i].u_desired;
         if !u_desired.is_finite() {
             return Err(SimError::invalid(
                 format!("vehicle {}", vehicle.id),
@@ -183,7 +192,7 @@ impl StepContext<'_> {
         if !vehicle.cooperative {
             fly_desired(&mut command, self.params.u_max, u_desired);
         }
-        let mut step = observe(i, own, self.velocities[i], &w.ids, &w.sensed, command);
+        let mut step = observe(i, own, self.pre[i].velocity, &w.ids, &w.sensed, command);
         step.cross_track = vehicle.desired.cross_track(own);
         Ok(step)
     }
@@ -263,7 +272,7 @@ impl World {
             metrics: Metrics::new(n),
             warnings: Vec::new(),
             workers: Vec::new(),
-            velocities: Vec::new(),
+            pre: Vec::new(),
             vehicles,
         };
         world.check_initial_separation();
@@ -369,12 +378,34 @@ impl World {
         let t = self.time();
         let dt = self.settings.dt;
         let params = self.settings.params;
-        self.velocities.clear();
-        self.velocities
-            .extend(self.states.iter().map(VehicleState::velocity));
+        // Pre-pass in vehicle order (sequential memory, parallel): each vehicle's velocity
+        // (one sin_cos per vehicle, not per pair) and its desired control, so that the
+        // neighbour pass below touches no boxed controller.
+        let t_now = self.time();
+        let pre = |(out, (states, vehicles)): (&mut [Pre], (&[VehicleState], &[Vehicle]))| {
+            for ((p, s), v) in out.iter_mut().zip(states).zip(vehicles) {
+                *p = Pre {
+                    velocity: s.velocity(),
+                    u_desired: v.desired.desired(s, t_now),
+                };
+            }
+        };
+        self.pre.resize(n, Pre::default());
+        if n <= CHUNK {
+            pre((&mut self.pre, (&self.states, &self.vehicles)));
+        } else {
+            self.pre
+                .par_chunks_mut(CHUNK)
+                .zip(
+                    self.states
+                        .par_chunks(CHUNK)
+                        .zip(self.vehicles.par_chunks(CHUNK)),
+                )
+                .for_each(pre);
+        }
         let ctx = StepContext {
             states: &self.states,
-            velocities: &self.velocities,
+            pre: &self.pre,
             vehicles: &self.vehicles,
             grid: &self.grid,
             policy: &*self.policy,
