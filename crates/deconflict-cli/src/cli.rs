@@ -50,6 +50,9 @@ pub enum Command {
     /// Measure: control cost beside ORCA, full step cost up to 10^6 vehicles, memory per vehicle
     #[command(after_help = BENCH_AFTER_HELP)]
     Bench(BenchArgs),
+    /// Monte Carlo comparison against ORCA, a CBF filter, heading bands and no avoidance
+    #[command(after_help = crate::compare::COMPARE_AFTER_HELP)]
+    Compare(crate::compare::CompareArgs),
 }
 
 const BENCH_AFTER_HELP: &str = "\

@@ -5,6 +5,7 @@
 mod bands;
 mod bench;
 mod cli;
+mod compare;
 mod figures;
 mod output;
 mod reproduce;
@@ -37,6 +38,7 @@ fn main() -> ExitCode {
         Command::Bands(args) => bands::bands(args, &mut std::io::stdout().lock()),
         Command::Reproduce(args) => reproduce::reproduce(args),
         Command::Bench(args) => bench::bench(args),
+        Command::Compare(args) => compare::compare(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

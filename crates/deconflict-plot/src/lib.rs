@@ -40,6 +40,7 @@ mod controls;
 mod error;
 mod geom;
 mod legend;
+mod panels;
 mod render;
 mod style;
 mod trajectories;
@@ -48,6 +49,7 @@ mod validate;
 pub use bands::draw_bands;
 pub use controls::draw_controls;
 pub use error::PlotError;
+pub use panels::{draw_panels, Panel, PanelsFigure, Series, SeriesPoint, SeriesStyle};
 pub use style::palette;
 pub use trajectories::draw_trajectories;
 

@@ -347,15 +347,20 @@ pub struct Scenario {
     file: ScenarioFile,
 }
 
-/// The avoidance policy for a name ("deconflict" or "none").
+/// The avoidance policy for a name: "deconflict", "none", "orca", "cbf" or "bands" (each with
+/// its default parameters; campaigns can set them, see `Campaign`).
 pub fn policy_by_name(name: &str) -> Result<Box<dyn Avoidance>, SimError> {
     match name {
         "deconflict" => Ok(Box::new(Deconflict)),
         "none" => Ok(Box::new(NoAvoidance)),
         "orca" => Ok(Box::new(crate::orca::Orca::default())),
+        "cbf" => Ok(Box::new(crate::cbf::Cbf::default())),
+        "bands" => Ok(Box::new(crate::heading_bands::HeadingBands)),
         other => Err(SimError::invalid(
             "policy",
-            format!("unknown policy {other:?} (expected \"deconflict\", \"orca\" or \"none\")"),
+            format!(
+                "unknown policy {other:?} (expected \"deconflict\", \"orca\", \"cbf\", \"bands\" or \"none\")"
+            ),
         )),
     }
 }
