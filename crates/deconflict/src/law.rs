@@ -79,7 +79,8 @@ pub fn control_function_piece(
     } else {
         (corner(p, m, ud, eps, u_max), Piece::Corner)
     };
-    (u.clamp(-u_max, u_max), piece)
+    // max/min rather than clamp: a hand-built, unvalidated Params (u_max < 0) must not panic.
+    (u.max(-u_max).min(u_max), piece)
 }
 
 /// F on the corner γ⁺, γ⁻ < ε, triangulated as GAD ∪ GJA ∪ JHA (see the module docs).

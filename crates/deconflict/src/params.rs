@@ -105,7 +105,8 @@ impl Params {
     pub fn saturate_desired(&self, u_desired: f64) -> Result<(f64, bool), Error> {
         check("u_desired", u_desired, |_| true, "finite")?;
         let (lo, hi) = self.desired_limits();
-        let clamped = u_desired.clamp(lo, hi);
+        // max/min rather than clamp: unvalidated Params (lo > hi) must not panic.
+        let clamped = u_desired.max(lo).min(hi);
         Ok((clamped, clamped != u_desired))
     }
 }
