@@ -10,7 +10,7 @@ use clap::{ArgGroup, Args};
 use deconflict_plot::{draw_panels, Panel, PanelsFigure, Series, SeriesPoint, SeriesStyle};
 use deconflict_sim::{
     merge_dirs, run_campaign, write_summary, Campaign, Progress, Shard, Summary, RESULTS_FILE,
-    SUMMARY_FILE,
+    SUMMARY_FILE, TIMINGS_SUMMARY_FILE,
 };
 
 use crate::cli::ThreadArgs;
@@ -22,6 +22,7 @@ Runs every (method, family, n, seed) of a campaign (TOML; see docs/comparison.md
 campaigns/*.toml) on all cores and writes into DIR:
   results.csv    one row per finished run, in run order, byte-deterministic
   timings.csv    wall-clock seconds per run and ns per control call (machine-dependent)
+  timings.md     median ns per control call by n and method (machine-dependent)
   summary.md     per method x family: failures, Wilson 95% interval of the collision rate,
                  medians and tails of min separation, time to conflict-free, extra path,
                  effort, chattering; stalled (deadlock/livelock) runs; CBF solver failures
@@ -131,7 +132,11 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
         (campaign, outcome.rows, note)
     };
     let summary = write_summary(&campaign, &rows, &args.out).map_err(sim_err)?;
-    let mut written = vec![args.out.join(RESULTS_FILE), args.out.join(SUMMARY_FILE)];
+    let mut written = vec![
+        args.out.join(RESULTS_FILE),
+        args.out.join(SUMMARY_FILE),
+        args.out.join(TIMINGS_SUMMARY_FILE),
+    ];
     if !args.no_plots {
         written.extend(figures(&summary, &args.out)?);
     }

@@ -247,8 +247,11 @@ where
             REFERENCE.stroke_width(2),
         ))?;
     }
+    let count = panel.series.iter().map(|s| s.index + 1).max().unwrap_or(1);
     for s in &panel.series {
         let c = colour(s.index);
+        // Earlier series drawn wider, so that coinciding lines stay visible.
+        let width = 2 + (3 * (count - 1 - s.index.min(count - 1))).div_ceil(count.max(2) - 1);
         let line: Vec<(f64, f64)> = match s.style {
             SeriesStyle::Lines => s.points.iter().map(|p| (p.x, p.y)).collect(),
             SeriesStyle::Steps => {
@@ -263,7 +266,7 @@ where
             }
         };
         if line.len() > 1 {
-            plot.draw(&PathElement::new(line, c.stroke_width(2)))?;
+            plot.draw(&PathElement::new(line, c.stroke_width(width as u32)))?;
         }
         if s.style == SeriesStyle::Lines {
             for p in &s.points {

@@ -25,7 +25,7 @@
 use core::f64::consts::{PI, TAU};
 use std::fmt::Write as _;
 
-use deconflict::{Error, Neighbour, Params, Vec2, VehicleState};
+use deconflict::{Params, Vec2};
 use serde::Deserialize;
 
 use crate::cbf::Cbf;
@@ -33,9 +33,10 @@ use crate::desired::bearing;
 use crate::error::SimError;
 use crate::heading_bands::HeadingBands;
 use crate::orca::Orca;
-use crate::policy::{Avoidance, Command, Deconflict, NoAvoidance, Scratch};
+use crate::policy::{Avoidance, Deconflict, NoAvoidance};
 use crate::rng::SplitMix64;
 use crate::scenario::{Count, NonNegative, Positive, Scenario};
+use crate::variants::{AsymmetricDeconflict, OrcaWithMargin};
 
 /// The built-in smoke campaign (`campaigns/smoke.toml`): seconds on two cores.
 pub const SMOKE: &str = include_str!("../../../campaigns/smoke.toml");
@@ -101,6 +102,9 @@ pub enum VariantSpec {
         time_horizon: Option<Positive>,
         /// k_ψ, 1/s (default 2).
         heading_gain: Option<Positive>,
+        /// ORCA's radii inflated by this fraction of d_sep (default 0: none), a safety margin
+        /// for the unicycle's lag behind the velocity ORCA asks for.
+        margin: Option<NonNegative>,
     },
     /// The CBF filter with its own parameters.
     Cbf {
@@ -124,7 +128,7 @@ pub enum FamilySpec {
     /// Radius max(`min_radius`, n·`spacing`/2π); `jitter` > 0 moves each start along the
     /// circle by up to ±jitter/2 of the spacing and turns its heading by up to ±jitter/2 · 0.2
     /// rad (seeded); with jitter = 0 the swap is exactly symmetric and seed-independent.
-    /// Default duration 2R + 60 s.
+    /// Default duration 2R + 40 s.
     CircleSwap {
         /// Family name.
         name: Option<String>,
@@ -258,6 +262,13 @@ pub enum MethodKind {
     },
     /// ORCA through dodgy_2d.
     Orca(Orca),
+    /// ORCA with every separation inflated by a margin.
+    OrcaMargin {
+        /// τ and k_ψ.
+        orca: Orca,
+        /// Margin, fraction of d_sep.
+        margin: f64,
+    },
     /// The CBF filter (l, γ, σ).
     Cbf {
         /// l, units.
@@ -281,6 +292,9 @@ impl Method {
                 (Box::new(AsymmetricDeconflict { right_fraction }), None)
             }
             MethodKind::Orca(o) => (Box::new(o), None),
+            MethodKind::OrcaMargin { orca, margin } => {
+                (Box::new(OrcaWithMargin { orca, margin }), None)
+            }
             MethodKind::Cbf {
                 lookahead,
                 gamma,
@@ -291,33 +305,6 @@ impl Method {
             }
             MethodKind::Bands => (Box::new(HeadingBands), None),
         }
-    }
-}
-
-/// The paper's law with u_d saturated by eq. (42) before the law (see
-/// [`VariantSpec::Deconflict`]). The γ diagnostics are the law's.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AsymmetricDeconflict {
-    /// Fraction of u_max allowed for desired right turns, in [0, 1].
-    pub right_fraction: f64,
-}
-
-impl Avoidance for AsymmetricDeconflict {
-    fn name(&self) -> &'static str {
-        "deconflict-asymmetric"
-    }
-
-    fn command(
-        &self,
-        scratch: &mut Scratch,
-        own: &VehicleState,
-        u_desired: f64,
-        sensed: &[Neighbour],
-        dt: f64,
-    ) -> Result<Command, Error> {
-        let u_max = scratch.controller.params().u_max;
-        let limited = u_desired.clamp(-self.right_fraction * u_max, u_max);
-        Deconflict.command(scratch, own, limited, sensed, dt)
     }
 }
 
@@ -778,7 +765,7 @@ impl Campaign {
                 spacing,
                 min_radius,
                 ..
-            } => 2.0 * circle_radius(n, spacing, min_radius) + 60.0,
+            } => 2.0 * circle_radius(n, spacing, min_radius) + 40.0,
             FamilyKind::RandomDisc { radius, .. } => 2.0 * radius + 60.0,
             FamilyKind::CrossingFlows {
                 flows,
@@ -862,14 +849,21 @@ fn resolve_methods(file: &CampaignFile) -> Result<Vec<Method>, SimError> {
                 name,
                 time_horizon,
                 heading_gain,
+                margin,
             } => {
                 let d = Orca::default();
+                let orca = Orca {
+                    time_horizon: time_horizon.map_or(d.time_horizon, |v| v.0),
+                    heading_gain: heading_gain.map_or(d.heading_gain, |v| v.0),
+                };
+                let margin = margin.map_or(0.0, |v| v.0);
                 Method {
                     name: name.clone(),
-                    kind: MethodKind::Orca(Orca {
-                        time_horizon: time_horizon.map_or(d.time_horizon, |v| v.0),
-                        heading_gain: heading_gain.map_or(d.heading_gain, |v| v.0),
-                    }),
+                    kind: if margin > 0.0 {
+                        MethodKind::OrcaMargin { orca, margin }
+                    } else {
+                        MethodKind::Orca(orca)
+                    },
                 }
             }
             VariantSpec::Cbf {
@@ -1014,12 +1008,28 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
                     format!("{spacing} must be at least d_sep = {d_sep}"),
                 ));
             }
+            let min_radius = min_radius.map_or(10.0, |v| v.0);
+            let jitter = fraction("jitter", *jitter, 0.0)?;
+            let sizes = sizes_of(sizes)?;
+            for &n in &sizes {
+                // Neighbours start at least a chord of (1 − jitter) angular steps apart.
+                let r = circle_radius(n, spacing, min_radius);
+                let chord = 2.0 * r * (0.5 * (1.0 - jitter) * TAU / n as f64).sin();
+                if chord < d_sep {
+                    return Err(SimError::invalid(
+                        "jitter",
+                        format!(
+                            "{jitter} lets neighbours start {chord:.3} apart at n = {n}, closer than d_sep = {d_sep}"
+                        ),
+                    ));
+                }
+            }
             let kind = FamilyKind::CircleSwap {
                 spacing,
-                min_radius: min_radius.map_or(10.0, |v| v.0),
-                jitter: fraction("jitter", *jitter, 0.0)?,
+                min_radius,
+                jitter,
             };
-            (name, sizes_of(sizes)?, seed_count(seeds), duration, kind)
+            (name, sizes, seed_count(seeds), duration, kind)
         }
         FamilySpec::RandomDisc {
             name,

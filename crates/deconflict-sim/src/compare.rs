@@ -8,6 +8,7 @@
 //! DIR/results.csv     one row per run, in run order, byte-deterministic (no timings)
 //! DIR/timings.csv     wall-clock seconds per run and ns per control call (not deterministic)
 //! DIR/summary.md      tables per method × family (see crate::summary)
+//! DIR/timings.md      median ns per control call by n and method (not deterministic)
 //! ```
 //! * **Deterministic rows.** Runs are handed to the workers in run order and a finished run
 //!   waits until every earlier run of the invocation is written, so results.csv is always a
@@ -62,6 +63,8 @@ pub const CAMPAIGN_FILE: &str = "campaign.toml";
 pub const SHARD_FILE: &str = "shard.txt";
 /// See [`RESULTS_FILE`].
 pub const SUMMARY_FILE: &str = "summary.md";
+/// See [`RESULTS_FILE`].
+pub const TIMINGS_SUMMARY_FILE: &str = "timings.md";
 
 /// One finished run: a row of results.csv. Optional values are empty cells.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -115,6 +118,27 @@ pub struct ResultRow {
     pub stalled: usize,
     /// CBF only: control calls with an infeasible QP.
     pub solver_failures: Option<u64>,
+}
+
+/// One row of timings.csv: the wall-clock cost of a run on the machine that ran it.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TimingRow {
+    /// Run index.
+    pub run: usize,
+    /// Method name.
+    pub method: String,
+    /// Family name.
+    pub family: String,
+    /// Vehicle count.
+    pub n: usize,
+    /// Seed.
+    pub seed: u64,
+    /// Control calls: vehicles × instants.
+    pub control_calls: u64,
+    /// Wall-clock seconds (world construction and run, incl. sensing, integration, metrics).
+    pub seconds: f64,
+    /// seconds / control_calls, ns.
+    pub ns_per_control_call: f64,
 }
 
 /// `i/n`: this machine runs the runs with index ≡ i − 1 (mod n).
@@ -408,22 +432,81 @@ fn io_err(path: &Path) -> impl Fn(std::io::Error) -> SimError + '_ {
 
 /// The header line of results.csv (without the newline).
 pub fn results_header() -> String {
+    header_of::<ResultRow>()
+}
+
+/// The header line of a CSV file of `T` rows (without the newline).
+fn header_of<T: Serialize + Default>() -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.serialize(ResultRow::default())
-        .expect("a default row serializes");
+    w.serialize(T::default()).expect("a default row serializes");
     let bytes = w.into_inner().expect("writing to memory cannot fail");
     let text = String::from_utf8(bytes).expect("csv output is UTF-8");
     text.lines().next().unwrap_or_default().to_string()
 }
 
-/// One row as a CSV line with its newline.
-pub fn row_line(row: &ResultRow) -> String {
+/// One row of any CSV file as a line with its newline.
+fn line_of<T: Serialize>(row: &T) -> String {
     let mut w = csv::WriterBuilder::new()
         .has_headers(false)
         .from_writer(Vec::new());
     w.serialize(row).expect("a row serializes");
     let bytes = w.into_inner().expect("writing to memory cannot fail");
     String::from_utf8(bytes).expect("csv output is UTF-8")
+}
+
+/// Reads timings.csv; a missing file is no rows, unreadable rows are skipped (the file is
+/// informative, not a result).
+pub fn read_timings(path: &Path) -> Vec<TimingRow> {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Vec::new();
+    };
+    csv::Reader::from_reader(text.as_bytes())
+        .deserialize()
+        .filter_map(Result::ok)
+        .collect()
+}
+
+/// Median ns per control call by vehicle count (rows) and method (columns), as Markdown.
+pub fn timings_markdown(campaign: &Campaign, timings: &[TimingRow]) -> String {
+    let mut sizes: Vec<usize> = timings.iter().map(|t| t.n).collect();
+    sizes.sort_unstable();
+    sizes.dedup();
+    let mut s = String::from(
+        "Median wall-clock ns per control call (one vehicle, one step), by vehicle count, over \
+         all families; in brackets the number of runs. Measured on the machine that ran the \
+         campaign; each run single-threaded, several runs in parallel. Includes the simulator's \
+         sensing, integration and metrics and, for every method, one call of the paper's law for \
+         the γ diagnostics (so the differences between methods are what matters).\n\n| n |",
+    );
+    for m in &campaign.methods {
+        s.push_str(&format!(" {} |", m.name));
+    }
+    s.push_str("\n|---:|");
+    for _ in &campaign.methods {
+        s.push_str("---:|");
+    }
+    s.push('\n');
+    for n in sizes {
+        s.push_str(&format!("| {n} |"));
+        for m in &campaign.methods {
+            let v: Vec<f64> = timings
+                .iter()
+                .filter(|t| t.n == n && t.method == m.name)
+                .map(|t| t.ns_per_control_call)
+                .collect();
+            match crate::summary::quantile(&v, 0.5) {
+                Some(q) => s.push_str(&format!(" {q:.0} ({}) |", v.len())),
+                None => s.push_str(" – |"),
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// One row as a CSV line with its newline.
+pub fn row_line(row: &ResultRow) -> String {
+    line_of(row)
 }
 
 /// Reads results.csv (header checked); rows in file order.
@@ -607,10 +690,7 @@ pub fn run_campaign(
     };
     let writer = Mutex::new(Writer {
         results: open_append(&results_path, &results_header())?,
-        timings: open_append(
-            &timings_path,
-            "run,method,family,n,seed,vehicles,control_calls,seconds,ns_per_control_call",
-        )?,
+        timings: open_append(&timings_path, &header_of::<TimingRow>())?,
         pending: BTreeMap::new(),
         next: 0,
         error: None,
@@ -631,18 +711,17 @@ pub fn run_campaign(
                 match result {
                     Ok(out) => {
                         let r = &out.row;
-                        let timing = format!(
-                            "{},{},{},{},{},{},{},{},{:.1}\n",
-                            r.run,
-                            r.method,
-                            r.family,
-                            r.n,
-                            r.seed,
-                            r.cooperative,
-                            out.control_calls,
-                            out.seconds,
-                            out.seconds * 1e9 / out.control_calls.max(1) as f64
-                        );
+                        let timing = line_of(&TimingRow {
+                            run: r.run,
+                            method: r.method.clone(),
+                            family: r.family.clone(),
+                            n: r.n,
+                            seed: r.seed,
+                            control_calls: out.control_calls,
+                            seconds: out.seconds,
+                            ns_per_control_call: out.seconds * 1e9
+                                / out.control_calls.max(1) as f64,
+                        });
                         if let Err(e) = w
                             .timings
                             .write_all(timing.as_bytes())
@@ -752,12 +831,26 @@ pub fn merge_dirs(inputs: &[PathBuf], out: &Path) -> Result<(Campaign, Vec<Resul
         csv.push_str(&row_line(r));
     }
     write_whole(&out.join(RESULTS_FILE), csv.as_bytes())?;
+    // Timings: the first measurement of each run found in the inputs.
+    let mut timings: BTreeMap<usize, TimingRow> = BTreeMap::new();
+    for dir in inputs {
+        for t in read_timings(&dir.join(TIMINGS_FILE)) {
+            timings.entry(t.run).or_insert(t);
+        }
+    }
+    let mut tcsv = header_of::<TimingRow>();
+    tcsv.push('\n');
+    for t in timings.values() {
+        tcsv.push_str(&line_of(t));
+    }
+    write_whole(&out.join(TIMINGS_FILE), tcsv.as_bytes())?;
     write_whole(&out.join(CAMPAIGN_FILE), text.as_bytes())?;
     write_whole(&out.join(SHARD_FILE), b"all\n")?;
     Ok((campaign, rows))
 }
 
-/// Writes `dir/summary.md` for `rows` and returns the summary.
+/// Writes `dir/summary.md` for `rows` and `dir/timings.md` from `dir/timings.csv`; returns
+/// the summary.
 pub fn write_summary(
     campaign: &Campaign,
     rows: &[ResultRow],
@@ -765,5 +858,10 @@ pub fn write_summary(
 ) -> Result<crate::summary::Summary, SimError> {
     let summary = crate::summary::Summary::new(campaign, rows);
     write_whole(&dir.join(SUMMARY_FILE), summary.markdown().as_bytes())?;
+    let timings = read_timings(&dir.join(TIMINGS_FILE));
+    write_whole(
+        &dir.join(TIMINGS_SUMMARY_FILE),
+        timings_markdown(campaign, &timings).as_bytes(),
+    )?;
     Ok(summary)
 }

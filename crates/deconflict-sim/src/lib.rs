@@ -26,18 +26,20 @@ mod rng;
 mod scenario;
 mod snapshot;
 mod summary;
+mod variants;
 mod world;
 
 pub use bands::{bands_of, snapshot_bands, world_bands, VehicleBands};
 pub use campaign::{
-    circle_radius, AsymmetricDeconflict, Campaign, CampaignFile, CampaignParams, Family,
-    FamilyKind, FamilySpec, Method, MethodKind, RunSpec, VariantSpec, BUILT_IN_METHODS,
+    circle_radius, Campaign, CampaignFile, CampaignParams, Family, FamilyKind, FamilySpec, Method,
+    MethodKind, RunSpec, VariantSpec, BUILT_IN_METHODS,
 };
 pub use cbf::{barrier_constraint, solve_turn_qp, Cbf, TurnConstraint, TurnQp};
 pub use compare::{
-    merge_dirs, read_results, results_header, row_line, run_campaign, run_one, write_summary,
-    write_whole, CampaignOutcome, Progress, ResultRow, RunOutput, Shard, CAMPAIGN_FILE,
-    RESULTS_FILE, SHARD_FILE, STALL_PROGRESS, STALL_WINDOW, SUMMARY_FILE, TIMINGS_FILE,
+    merge_dirs, read_results, read_timings, results_header, row_line, run_campaign, run_one,
+    timings_markdown, write_summary, write_whole, CampaignOutcome, Progress, ResultRow, RunOutput,
+    Shard, TimingRow, CAMPAIGN_FILE, RESULTS_FILE, SHARD_FILE, STALL_PROGRESS, STALL_WINDOW,
+    SUMMARY_FILE, TIMINGS_FILE, TIMINGS_SUMMARY_FILE,
 };
 pub use desired::{bearing, ConstantTurn, DesiredController, PathFollowing, Waypoints};
 pub use error::SimError;
@@ -56,5 +58,8 @@ pub use record::{push_f64, ParamsRecord, Recording, RunSummary, TrajectoryCsv, V
 pub use rng::SplitMix64;
 pub use scenario::{policy_by_name, DesiredSpec, GeneratorSpec, Scenario, ScenarioFile};
 pub use snapshot::{parse_snapshot, read_snapshot, snapshot_vehicles, SnapshotRow};
-pub use summary::{quantile, wilson_interval, GroupSummary, SizeSummary, Spread, Summary, Z95};
+pub use summary::{
+    quantile, wilson_interval, GroupSummary, SizeSummary, Spread, Summary, DEEP, Z95,
+};
+pub use variants::{AsymmetricDeconflict, OrcaWithMargin};
 pub use world::{Settings, Vehicle, VehicleStep, World};

@@ -4,6 +4,7 @@
 //!
 //! ```text
 //! failure            a run with at least one collision (a pair closer than d_sep)
+//! deep failure       a run whose minimum separation is below 0.9 d_sep (not a graze)
 //! collision rate     failures / runs, with the Wilson score interval at 95 %:
 //!                    (p̂ + z²/2N ± z √(p̂(1−p̂)/N + z²/4N²)) / (1 + z²/N),  z = 1.959964
 //! quantiles          nearest rank: q-quantile of N sorted values = value number ⌈qN⌉
@@ -15,6 +16,9 @@ use std::fmt::Write as _;
 
 use crate::campaign::Campaign;
 use crate::compare::ResultRow;
+
+/// A collision is *deep* when the pair came closer than this fraction of d_sep.
+pub const DEEP: f64 = 0.9;
 
 /// z of the two-sided 95 % normal interval.
 pub const Z95: f64 = 1.959_963_984_540_054;
@@ -75,6 +79,8 @@ pub struct GroupSummary {
     pub failures: usize,
     /// Wilson 95 % interval of failures / runs.
     pub failure_ci: (f64, f64),
+    /// Runs whose minimum separation is below [`DEEP`] · d_sep.
+    pub deep_failures: usize,
     /// Minimum separation (tail: p5).
     pub min_separation: Spread,
     /// Pair-seconds in collision.
@@ -149,7 +155,7 @@ pub struct Summary {
     pub min_separations: Vec<Vec<Vec<f64>>>,
 }
 
-fn group(method: &str, family: &str, rows: &[&ResultRow]) -> GroupSummary {
+fn group(method: &str, family: &str, rows: &[&ResultRow], d_sep: f64) -> GroupSummary {
     let runs = rows.len();
     let failures = rows.iter().filter(|r| r.collision_pairs > 0).count();
     let col = |f: &dyn Fn(&ResultRow) -> Option<f64>| -> Vec<f64> {
@@ -174,6 +180,10 @@ fn group(method: &str, family: &str, rows: &[&ResultRow]) -> GroupSummary {
         runs,
         failures,
         failure_ci: wilson_interval(failures, runs),
+        deep_failures: rows
+            .iter()
+            .filter(|r| r.min_separation.is_some_and(|d| d < DEEP * d_sep))
+            .count(),
         min_separation: Spread::of(&col(&|r| r.min_separation), 0.05),
         time_in_collision: Spread::of(&col(&|r| Some(r.time_in_collision)), 0.95),
         time_conflict_free: Spread::of(
@@ -203,6 +213,7 @@ impl Summary {
     /// Statistics of `rows` (any order; runs outside the campaign are the caller's bug).
     pub fn new(campaign: &Campaign, rows: &[ResultRow]) -> Self {
         let methods: Vec<String> = campaign.methods.iter().map(|m| m.name.clone()).collect();
+        let d_sep = campaign.params.d_sep;
         let mut groups = Vec::new();
         let mut sizes = Vec::new();
         let mut min_separations = Vec::new();
@@ -213,7 +224,7 @@ impl Summary {
                     .iter()
                     .filter(|r| r.family == f.name && r.method == *m)
                     .collect();
-                groups.push(group(m, &f.name, &sel));
+                groups.push(group(m, &f.name, &sel, d_sep));
                 per_method.push(sel.iter().filter_map(|r| r.min_separation).collect());
                 for &n in &f.sizes {
                     let at: Vec<&ResultRow> = sel.iter().copied().filter(|r| r.n == n).collect();
@@ -239,7 +250,7 @@ impl Summary {
             .iter()
             .map(|m| {
                 let sel: Vec<&ResultRow> = rows.iter().filter(|r| r.method == *m).collect();
-                group(m, "all", &sel)
+                group(m, "all", &sel, d_sep)
             })
             .collect();
         Summary {
@@ -268,7 +279,8 @@ impl Summary {
             s,
             "{} of {} runs present{}. d_sep = {}. A *failure* is a run with at least one collision \
              (a pair closer than d_sep; pairs of two non-cooperative vehicles are not counted); \
-             the interval is Wilson's at 95 %. Quantiles are nearest-rank over runs; each run \
+             the interval is Wilson's at 95 %; *deep* failures came closer than {DEEP} d_sep \
+             (the others are grazes). Quantiles are nearest-rank over runs; each run \
              contributes its mean over cooperative vehicles. \"p5\"/\"p95\" is the bad tail. \
              *Stalled* = a vehicle with an unfinished task whose progress over the last 20 s \
              was under 1 unit (deadlock or livelock).\n",
@@ -313,17 +325,18 @@ impl Summary {
     fn safety_table(&self, s: &mut String, groups: &[GroupSummary]) {
         let _ = writeln!(
             s,
-            "| method | runs | failures | collision rate [95 % CI] | min sep median (p5) | pair-s in collision median (p95) | t conflict-free median (p95) | never free |"
+            "| method | runs | failures | collision rate [95 % CI] | deep (< {DEEP} d_sep) | min sep median (p5) | pair-s in collision median (p95) | t conflict-free median (p95) | never free |"
         );
-        let _ = writeln!(s, "|---|---:|---:|---|---|---|---|---:|");
+        let _ = writeln!(s, "|---|---:|---:|---|---:|---|---|---|---:|");
         for g in groups {
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 g.method,
                 g.runs,
                 g.failures,
                 rate(g.failures, g.runs, g.failure_ci),
+                g.deep_failures,
                 spread(g.min_separation, 3),
                 spread(g.time_in_collision, 2),
                 spread(g.time_conflict_free, 2),

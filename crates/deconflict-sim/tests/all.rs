@@ -3,6 +3,7 @@
 
 mod allocation;
 mod common;
+mod compare;
 mod determinism;
 mod paper;
 mod theorems;
