@@ -6,5 +6,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .parse()?;
     let per = deconflict_sim::bench::bytes_per_vehicle(n)?;
     println!("n = {n}: {per:?} bytes per vehicle");
+    println!(
+        "sizes: Vehicle {} VehicleStep {} VehicleState {}",
+        std::mem::size_of::<deconflict_sim::Vehicle>(),
+        std::mem::size_of::<deconflict_sim::VehicleStep>(),
+        std::mem::size_of::<deconflict::VehicleState>()
+    );
     Ok(())
 }

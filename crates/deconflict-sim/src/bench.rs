@@ -199,6 +199,10 @@ pub fn bytes_per_vehicle(n: usize) -> Result<Option<f64>, SimError> {
 /// The default report: k = 5, 10, 30; n = 10³ … 10⁶ on 1 and 2 threads; memory at 10⁶.
 /// `quick` shrinks everything for a smoke test.
 pub fn run_report(quick: bool) -> Result<BenchReport, SimError> {
+    // Memory first, while the heap is fresh: freed blocks of earlier measurements would be
+    // reused and hide part of the world's footprint.
+    let memory_n = if quick { 10_000 } else { 1_000_000 };
+    let bytes_per_vehicle = bytes_per_vehicle(memory_n)?;
     let (cases, rounds) = if quick { (256, 4) } else { (256, 200) };
     let control = [5, 10, 30]
         .iter()
@@ -222,8 +226,6 @@ pub fn run_report(quick: bool) -> Result<BenchReport, SimError> {
             step.push(step_cost(n, threads, steps, false)?);
         }
     }
-    let memory_n = *sizes.last().expect("sizes is not empty");
-    let bytes_per_vehicle = bytes_per_vehicle(memory_n)?;
     let threads = rayon::current_num_threads().max(1);
     let a2a = step_cost(if quick { 500 } else { 2000 }, threads, 3, true)?;
     Ok(BenchReport {

@@ -82,6 +82,40 @@ pub struct World {
     pre: Vec<Pre>,
 }
 
+/// With a sensing range and more than one work item, vehicles are stored in grid-cell order
+/// of their start positions (row by row, cells of side R), so that a vehicle's neighbours sit
+/// near it in memory: at 10⁶ vehicles in scenario order nearly every neighbour is a cache
+/// miss. Ids, not positions in [`World::vehicles`], identify vehicles in every output.
+/// Smaller worlds and all-to-all sensing keep the scenario's order.
+fn spatial_order(mut vehicles: Vec<Vehicle>, range: Option<f64>) -> Vec<Vehicle> {
+    let Some(range) = range else {
+        return vehicles;
+    };
+    if vehicles.len() <= CHUNK {
+        return vehicles;
+    }
+    let mut grid = Grid::new();
+    grid.rebuild(vehicles.iter().map(|v| v.start.position), range);
+    // In place, cycle by cycle (no second copy of a million vehicles): position k receives
+    // the vehicle at `order[k]`.
+    const PLACED: u32 = u32::MAX;
+    let mut order = grid.order().to_vec();
+    drop(grid);
+    for start in 0..order.len() {
+        let mut k = start;
+        while order[k] != PLACED {
+            let source = order[k] as usize;
+            order[k] = PLACED;
+            if source == start {
+                break;
+            }
+            vehicles.swap(k, source);
+            k = source;
+        }
+    }
+    vehicles
+}
+
 /// What the neighbour pass needs of every vehicle, computed once per step in vehicle order.
 #[derive(Clone, Copy, Debug, Default)]
 struct Pre {
@@ -101,7 +135,6 @@ struct Worker {
     scratch: Scratch,
     ids: Vec<u32>,
     sensed: Vec<Neighbour>,
-    out: Vec<VehicleStep>,
 }
 
 impl Worker {
@@ -111,7 +144,6 @@ impl Worker {
                 .map_err(|e| SimError::invalid("params", e.to_string()))?,
             ids: Vec::new(),
             sensed: Vec::new(),
-            out: Vec::new(),
         })
     }
 }
@@ -259,6 +291,7 @@ impl World {
                 ));
             }
         }
+        let vehicles = spatial_order(vehicles, settings.sensing_range);
         let states: Vec<VehicleState> = vehicles.iter().map(|v| v.start).collect();
         let n = vehicles.len();
         let mut world = World {
@@ -420,29 +453,6 @@ impl World {
         }
         if chunks == 1 {
             ctx.decide_chunk(0, &mut self.steps, &mut self.workers[0])?;
-        } else if self.settings.sensing_range.is_some() {
-            // Visit vehicles cell by cell: consecutive vehicles sense nearly the same
-            // neighbours, so their states stay in cache (at 10⁶ vehicles a scan in index
-            // order misses the cache on almost every neighbour). Results go to per-worker
-            // buffers, then to their slots; each depends only on the snapshot, so the order
-            // of visiting changes no bit.
-            let order = self.grid.order();
-            self.workers[..chunks]
-                .par_iter_mut()
-                .zip(order.par_chunks(CHUNK))
-                .try_for_each(|(worker, indices)| -> Result<(), SimError> {
-                    worker.out.clear();
-                    for &i in indices {
-                        let step = ctx.decide_one(i as usize, worker)?;
-                        worker.out.push(step);
-                    }
-                    Ok(())
-                })?;
-            for (worker, indices) in self.workers.iter().zip(order.chunks(CHUNK)) {
-                for (step, &i) in worker.out.iter().zip(indices) {
-                    self.steps[i as usize] = *step;
-                }
-            }
         } else {
             self.steps
                 .par_chunks_mut(CHUNK)

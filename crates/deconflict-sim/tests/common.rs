@@ -25,19 +25,28 @@ pub fn paper_settings(duration: f64) -> Settings {
     }
 }
 
-/// Every state of every instant, as raw bits, for exact comparisons.
-pub fn trace(world: &mut World) -> Vec<[u64; 4]> {
+/// Every state of every instant, as raw bits, in id order (worlds with a sensing range may
+/// store vehicles in spatial order), for exact comparisons.
+pub fn trace(world: &mut World) -> Vec<[u64; 5]> {
     let mut out = Vec::new();
     world
         .run(|w| {
-            for (s, step) in w.states().iter().zip(w.steps()) {
-                out.push([
-                    s.position.x.to_bits(),
-                    s.position.y.to_bits(),
-                    s.heading.to_bits(),
-                    step.command.u.to_bits(),
-                ]);
-            }
+            let mut frame: Vec<[u64; 5]> = w
+                .vehicles()
+                .iter()
+                .zip(w.states().iter().zip(w.steps()))
+                .map(|(v, (s, step))| {
+                    [
+                        u64::from(v.id),
+                        s.position.x.to_bits(),
+                        s.position.y.to_bits(),
+                        s.heading.to_bits(),
+                        step.command.u.to_bits(),
+                    ]
+                })
+                .collect();
+            frame.sort_unstable_by_key(|r| r[0]);
+            out.extend(frame);
             Ok(())
         })
         .expect("run");

@@ -52,5 +52,5 @@ fn limited_sensing_changes_the_run_but_stays_defined() {
         all != short,
         "a 6-unit range should change who reacts to whom"
     );
-    assert!(short.iter().all(|r| f64::from_bits(r[0]).is_finite()));
+    assert!(short.iter().all(|r| f64::from_bits(r[1]).is_finite()));
 }
