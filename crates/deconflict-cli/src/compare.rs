@@ -270,11 +270,13 @@ fn figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>> {
             .families
             .iter()
             .filter(|(_, _, sizes)| sizes.len() > 1)
-            .map(|(name, _, _)| Panel {
+            .map(|(name, _, sizes)| Panel {
                 title: name.clone(),
                 x_label: "vehicles n".into(),
                 y_label: y_label.into(),
-                x_log: true,
+                // A log axis only where the sizes span a wide range (its ticks are decades).
+                x_log: sizes.iter().max().copied().unwrap_or(1)
+                    >= 20 * sizes.iter().min().copied().unwrap_or(1),
                 y_range,
                 series: labels
                     .iter()
@@ -313,7 +315,7 @@ fn figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>> {
             "fraction of runs",
             Some((0.0, 1.02)),
         ),
-        "Wilson 95 % interval",
+        "Wilson 95 % CI",
         "",
     )?;
     draw(

@@ -35,12 +35,16 @@
 //! projection of u_d onto an interval). No iterative solver is involved.
 //!
 //! **Infeasible** (lo > hi, or some a = 0 with b < 0) is counted as a *solver failure*
-//! ([`Cbf::failures`]) and the vehicle flies the u ∈ [−u_max, u_max] that minimises the
-//! largest violation s(u) = max_k (a_k u − b_k): s is convex and piecewise linear, the
-//! maximum of an increasing part (a > 0), a decreasing part (a < 0) and a constant (a = 0);
-//! its minimiser is found by bisection on the sign of (increasing − decreasing), to the
-//! resolution of f64. Where s is flat at its minimum (the constant part dominates), every
-//! minimiser is optimal and u_d is clamped into the set of minimisers, as in the feasible case.
+//! ([`Cbf::failures`]) and the vehicle flies a u ∈ [−u_max, u_max] that minimises the
+//! largest violation s(u) = max_k (a_k u − b_k). A constraint with a = 0 contributes a
+//! constant that no u changes, so u is chosen for the others (lexicographically: the largest
+//! violation first, then the largest violation among the constraints u can affect):
+//! * if the constraints with a ≠ 0 are jointly feasible, u_d is clamped into their interval
+//!   (only the hopeless a = 0 ones are violated);
+//! * otherwise s restricted to a ≠ 0 is convex and piecewise linear, the maximum of an
+//!   increasing part (a > 0) and a decreasing part (a < 0); its minimum s* is found by
+//!   bisection on the sign of (increasing − decreasing), to the resolution of f64, and u_d is
+//!   clamped into the set of minimisers {u : a_k u ≤ b_k + s*}.
 //!
 //! # Boundary behaviour
 //! * A neighbour whose point p_j coincides with p_i gives a = 0, b = σγ(−D²) < 0: infeasible,
@@ -95,19 +99,27 @@ pub struct TurnQp {
 /// the result is then still in [−u_max, u_max] but meaningless.
 pub fn solve_turn_qp(u_desired: f64, u_max: f64, constraints: &[TurnConstraint]) -> TurnQp {
     let u_d = u_desired.clamp(-u_max, u_max);
-    if let Some((lo, hi)) = feasible_interval(u_max, constraints, 0.0) {
+    if let Some((lo, hi)) = feasible_interval(u_max, constraints, 0.0, false) {
         return TurnQp {
             u: u_d.clamp(lo, hi),
             feasible: true,
             violation: 0.0,
         };
     }
-    let (u_star, s_star) = min_max_violation(u_max, constraints);
-    // The set of minimisers: relax every constraint by s*, with a few ulps of room.
-    let relax = s_star + 4.0 * f64::EPSILON * s_star.abs().max(1.0);
-    let u = match feasible_interval(u_max, constraints, relax) {
+    // A constraint with a = 0 is violated by the same amount whatever u is: the turn rate is
+    // chosen for the others, feasible for them if possible, else with their least largest
+    // violation. Either way the overall largest violation is the least possible.
+    let u = match feasible_interval(u_max, constraints, 0.0, true) {
         Some((lo, hi)) => u_d.clamp(lo, hi),
-        None => u_star,
+        None => {
+            let (u_star, s_star) = min_max_violation(u_max, constraints);
+            // The set of minimisers: relax every constraint by s*, with a few ulps of room.
+            let relax = s_star + 4.0 * f64::EPSILON * s_star.abs().max(1.0);
+            match feasible_interval(u_max, constraints, relax, true) {
+                Some((lo, hi)) => u_d.clamp(lo, hi),
+                None => u_star,
+            }
+        }
     };
     let violation = constraints.iter().map(|c| c.excess(u)).fold(0.0, f64::max);
     TurnQp {
@@ -117,8 +129,14 @@ pub fn solve_turn_qp(u_desired: f64, u_max: f64, constraints: &[TurnConstraint])
     }
 }
 
-/// [lo, hi] = [−u_max, u_max] ∩ {u : a_k u ≤ b_k + slack ∀k}, or `None` when empty.
-fn feasible_interval(u_max: f64, constraints: &[TurnConstraint], slack: f64) -> Option<(f64, f64)> {
+/// [lo, hi] = [−u_max, u_max] ∩ {u : a_k u ≤ b_k + slack ∀k}, or `None` when empty;
+/// `skip_flat` ignores the constraints with a = 0.
+fn feasible_interval(
+    u_max: f64,
+    constraints: &[TurnConstraint],
+    slack: f64,
+    skip_flat: bool,
+) -> Option<(f64, f64)> {
     let (mut lo, mut hi) = (-u_max, u_max);
     for c in constraints {
         let b = c.b + slack;
@@ -126,14 +144,15 @@ fn feasible_interval(u_max: f64, constraints: &[TurnConstraint], slack: f64) -> 
             hi = hi.min(b / c.a);
         } else if c.a < 0.0 {
             lo = lo.max(b / c.a);
-        } else if b < 0.0 {
+        } else if b < 0.0 && !skip_flat {
             return None;
         }
     }
     (lo <= hi).then_some((lo, hi))
 }
 
-/// Minimiser and minimum of s(u) = max_k (a_k u − b_k) over [−u_max, u_max].
+/// Minimiser and minimum of s(u) = max_k (a_k u − b_k) over [−u_max, u_max], the
+/// constraints with a = 0 left out.
 fn min_max_violation(u_max: f64, constraints: &[TurnConstraint]) -> (f64, f64) {
     let rising = |u: f64| {
         constraints
@@ -149,12 +168,7 @@ fn min_max_violation(u_max: f64, constraints: &[TurnConstraint]) -> (f64, f64) {
             .map(|c| c.excess(u))
             .fold(f64::NEG_INFINITY, f64::max)
     };
-    let flat = constraints
-        .iter()
-        .filter(|c| c.a == 0.0)
-        .map(|c| -c.b)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let s = |u: f64| rising(u).max(falling(u)).max(flat);
+    let s = |u: f64| rising(u).max(falling(u));
     let (mut lo, mut hi) = (-u_max, u_max);
     let u_star = if rising(lo) >= falling(lo) {
         lo // the increasing part already dominates at the left end
@@ -333,6 +347,19 @@ mod tests {
         assert!(!qp.feasible);
         assert!(qp.u.abs() < 1e-12, "{qp:?}");
         assert!((qp.violation - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_hopeless_constraint_does_not_mask_the_others() {
+        // 0·u ≤ −1 holds for no u; u ≤ −0.5 is still honoured.
+        let c = [
+            TurnConstraint { a: 0.0, b: -1.0 },
+            TurnConstraint { a: 1.0, b: -0.5 },
+        ];
+        let qp = solve_turn_qp(0.8, 1.0, &c);
+        assert!(!qp.feasible);
+        assert_eq!(qp.u, -0.5);
+        assert_eq!(qp.violation, 1.0);
     }
 
     #[test]

@@ -93,10 +93,15 @@ pub struct ResultRow {
     pub time_in_collision: f64,
     /// Smallest centre distance of any pair over the run, units.
     pub min_separation: Option<f64>,
+    /// When it happened (first time), s.
+    pub min_separation_time: Option<f64>,
     /// First instant with no conflict (Definition 2) and no collision, s (empty: never).
     pub time_conflict_free: Option<f64>,
     /// Instants in conflict or collision after that first conflict-free one.
     pub relapses: usize,
+    /// Instants after the first conflict-free one at which the number of pairs inside d_sep
+    /// grew (new collisions where Theorem 1 promises none, in continuous time).
+    pub entries_after_free: usize,
     /// Cooperative vehicles with a goal.
     pub goal_vehicles: usize,
     /// Of those, how many reached it.
@@ -230,6 +235,9 @@ struct Tracker {
     mixed: bool,
     goals: bool,
     min_separation: Option<f64>,
+    min_separation_time: Option<f64>,
+    colliding_pairs: usize,
+    entries_after_free: usize,
     pairs: BTreeSet<(usize, usize)>,
     inside: BTreeSet<(usize, usize)>,
     inside_next: BTreeSet<(usize, usize)>,
@@ -251,6 +259,9 @@ impl Tracker {
             cooperative,
             goals,
             min_separation: None,
+            min_separation_time: None,
+            colliding_pairs: 0,
+            entries_after_free: 0,
             pairs: BTreeSet::new(),
             inside: BTreeSet::new(),
             inside_next: BTreeSet::new(),
@@ -270,7 +281,7 @@ impl Tracker {
         let (states, steps, vehicles) = (w.states(), w.steps(), w.vehicles());
         let t = w.time();
         let flown = w.step_index() < w.total_steps();
-        let mut colliding = false;
+        let colliding_pairs;
         if self.mixed {
             // Pairs with a cooperative member, O(n²): mixed families are small.
             self.inside_next.clear();
@@ -282,6 +293,7 @@ impl Tracker {
                     let d = (states[j].position - states[i].position).length();
                     if self.min_separation.is_none_or(|m| d < m) {
                         self.min_separation = Some(d);
+                        self.min_separation_time = Some(t);
                     }
                     if d < vehicles[i].radius + vehicles[j].radius {
                         self.inside_next.insert((i, j));
@@ -298,10 +310,15 @@ impl Tracker {
             if flown {
                 self.time_inside += self.inside.len() as f64 * w.settings().dt;
             }
-            colliding = !self.inside.is_empty();
+            colliding_pairs = self.inside.len();
         } else {
-            colliding |= steps.iter().any(|s| s.collisions_above > 0);
+            colliding_pairs = steps.iter().map(|s| s.collisions_above as usize).sum();
         }
+        let colliding = colliding_pairs > 0;
+        if self.first_free.is_some() && colliding_pairs > self.colliding_pairs {
+            self.entries_after_free += 1;
+        }
+        self.colliding_pairs = colliding_pairs;
         let conflicted = steps
             .iter()
             .zip(&self.cooperative)
@@ -356,12 +373,12 @@ pub fn run_one(campaign: &Campaign, spec: &RunSpec) -> Result<RunOutput, SimErro
         .filter(|(_, (_, &c))| c)
         .map(|(i, (v, _))| (i, v))
         .collect();
-    let (collision_pairs, collision_events, time_in_collision, min_separation) = if tracker.mixed {
+    let (collision_pairs, collision_events, time_in_collision, min_sep) = if tracker.mixed {
         (
             tracker.pairs.len(),
             tracker.events,
             tracker.time_inside,
-            tracker.min_separation,
+            tracker.min_separation.zip(tracker.min_separation_time),
         )
     } else {
         let c = m.collisions();
@@ -369,7 +386,7 @@ pub fn run_one(campaign: &Campaign, spec: &RunSpec) -> Result<RunOutput, SimErro
             c.pairs.len(),
             c.events,
             c.time_inside,
-            m.min_separation().map(|s| s.distance),
+            m.min_separation().map(|s| (s.distance, s.time)),
         )
     };
     let reached: Vec<f64> = coop.iter().filter_map(|(_, v)| v.time_to_goal).collect();
@@ -395,9 +412,11 @@ pub fn run_one(campaign: &Campaign, spec: &RunSpec) -> Result<RunOutput, SimErro
         collision_pairs,
         collision_events,
         time_in_collision,
-        min_separation,
+        min_separation: min_sep.map(|m| m.0),
+        min_separation_time: min_sep.map(|m| m.1),
         time_conflict_free: tracker.first_free,
         relapses: tracker.relapses,
+        entries_after_free: tracker.entries_after_free,
         goal_vehicles: if goals { coop.len() } else { 0 },
         goals_reached: if goals { reached.len() } else { 0 },
         time_to_goal_mean: if goals {

@@ -81,6 +81,8 @@ pub struct GroupSummary {
     pub failure_ci: (f64, f64),
     /// Runs whose minimum separation is below [`DEEP`] · d_sep.
     pub deep_failures: usize,
+    /// Runs with a collision that began after the first conflict-free instant.
+    pub late_failures: usize,
     /// Minimum separation (tail: p5).
     pub min_separation: Spread,
     /// Pair-seconds in collision.
@@ -184,6 +186,7 @@ fn group(method: &str, family: &str, rows: &[&ResultRow], d_sep: f64) -> GroupSu
             .iter()
             .filter(|r| r.min_separation.is_some_and(|d| d < DEEP * d_sep))
             .count(),
+        late_failures: rows.iter().filter(|r| r.entries_after_free > 0).count(),
         min_separation: Spread::of(&col(&|r| r.min_separation), 0.05),
         time_in_collision: Spread::of(&col(&|r| Some(r.time_in_collision)), 0.95),
         time_conflict_free: Spread::of(
@@ -280,7 +283,9 @@ impl Summary {
             "{} of {} runs present{}. d_sep = {}. A *failure* is a run with at least one collision \
              (a pair closer than d_sep; pairs of two non-cooperative vehicles are not counted); \
              the interval is Wilson's at 95 %; *deep* failures came closer than {DEEP} d_sep \
-             (the others are grazes). Quantiles are nearest-rank over runs; each run \
+             (the others are grazes); *after conflict-free* counts runs with a collision that \
+             began after the first instant without any conflict (Theorem 1 says none, in \
+             continuous time, for the paper's law). Quantiles are nearest-rank over runs; each run \
              contributes its mean over cooperative vehicles. \"p5\"/\"p95\" is the bad tail. \
              *Stalled* = a vehicle with an unfinished task whose progress over the last 20 s \
              was under 1 unit (deadlock or livelock).\n",
@@ -325,18 +330,19 @@ impl Summary {
     fn safety_table(&self, s: &mut String, groups: &[GroupSummary]) {
         let _ = writeln!(
             s,
-            "| method | runs | failures | collision rate [95 % CI] | deep (< {DEEP} d_sep) | min sep median (p5) | pair-s in collision median (p95) | t conflict-free median (p95) | never free |"
+            "| method | runs | failures | collision rate [95 % CI] | deep (< {DEEP} d_sep) | after conflict-free | min sep median (p5) | pair-s in collision median (p95) | t conflict-free median (p95) | never free |"
         );
-        let _ = writeln!(s, "|---|---:|---:|---|---:|---|---|---|---:|");
+        let _ = writeln!(s, "|---|---:|---:|---|---:|---:|---|---|---|---:|");
         for g in groups {
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 g.method,
                 g.runs,
                 g.failures,
                 rate(g.failures, g.runs, g.failure_ci),
                 g.deep_failures,
+                g.late_failures,
                 spread(g.min_separation, 3),
                 spread(g.time_in_collision, 2),
                 spread(g.time_conflict_free, 2),
