@@ -484,10 +484,8 @@ impl World {
                 // pairs; a colliding pair is always within one grid cell's reach.
                 let pi = states[i].position;
                 grid.for_each_candidate(i, |j| {
-                    if j > i
-                        && (states[j].position - pi).length()
-                            < vehicles[i].radius + vehicles[j].radius
-                    {
+                    let reach = vehicles[i].radius + vehicles[j].radius;
+                    if j > i && (states[j].position - pi).length_squared() < reach * reach {
                         visit(j);
                     }
                 });
