@@ -13,7 +13,9 @@ use plotters::prelude::*;
 use crate::error::{InputError, PlotError};
 use crate::legend::{self, Entry, Key};
 use crate::render::{render, AreaResult, Scene};
-use crate::style::{colour, mesh, page, FONT, INK, REFERENCE};
+use crate::style::{
+    colour, page, AXIS_DESC_SIZE, FONT, GRID_BOLD, GRID_LIGHT, INK, REFERENCE, TICK_SIZE,
+};
 
 /// Panel title size (smaller than a figure title).
 const PANEL_TITLE_SIZE: f64 = 17.0;
@@ -283,6 +285,43 @@ where
     Ok(())
 }
 
+/// A tick label without trailing zeros: 10, 0.25, 1.5e3 → "10", "0.25", "1500".
+fn tick(v: &f64) -> String {
+    let s = format!("{:.3}", v);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+/// The mesh of a (small) panel: fewer ticks than a full figure, compact labels.
+fn panel_mesh<DB, X>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, RangedCoordf64>>,
+    panel: &Panel,
+) -> AreaResult<DB>
+where
+    DB: DrawingBackend,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    chart
+        .configure_mesh()
+        .x_desc(panel.x_label.as_str())
+        .y_desc(panel.y_label.as_str())
+        .x_labels(6)
+        .y_labels(6)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .label_style((FONT, TICK_SIZE))
+        .axis_desc_style((FONT, AXIS_DESC_SIZE))
+        .bold_line_style(GRID_BOLD)
+        .light_line_style(GRID_LIGHT)
+        .max_light_lines(2)
+        .axis_style(INK)
+        .draw()
+}
+
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> AreaResult<DB> {
     let body = area.titled(&panel.title, (FONT, PANEL_TITLE_SIZE))?;
     let ((x0, x1), (y0, y1)) = ranges(panel);
@@ -293,11 +332,11 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
         .y_label_area_size(62);
     if panel.x_log {
         let mut chart = b.build_cartesian_2d((x0..x1).log_scale(), y0..y1)?;
-        mesh(&mut chart, &panel.x_label, &panel.y_label, None)?;
+        panel_mesh(&mut chart, panel)?;
         draw_series(&mut chart, panel, (y0, y1))
     } else {
         let mut chart = b.build_cartesian_2d(x0..x1, y0..y1)?;
-        mesh(&mut chart, &panel.x_label, &panel.y_label, None)?;
+        panel_mesh(&mut chart, panel)?;
         draw_series(&mut chart, panel, (y0, y1))
     }
 }
