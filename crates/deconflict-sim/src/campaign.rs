@@ -1044,7 +1044,16 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
             let kind = FamilyKind::RandomDisc {
                 radius: radius.map_or(25.0, |v| v.0),
                 jitter: jitter.map_or(0.3, |v| v.0),
-                min_spacing: min_spacing.map_or(1.5 * d_sep, |v| v.0),
+                min_spacing: {
+                    let m = min_spacing.map_or(1.5 * d_sep, |v| v.0);
+                    if m < d_sep {
+                        return Err(SimError::invalid(
+                            "min_spacing",
+                            format!("{m} must be at least d_sep = {d_sep}"),
+                        ));
+                    }
+                    m
+                },
                 non_cooperative_fraction: fraction(
                     "non_cooperative_fraction",
                     *non_cooperative_fraction,
