@@ -30,6 +30,12 @@ pub trait DesiredController: Send + Sync + core::fmt::Debug {
         None
     }
 
+    /// The vehicle's state when the task was completed, so that path efficiency is measured
+    /// up to the goal and not over the flight after it.
+    fn completion_state(&self) -> Option<VehicleState> {
+        None
+    }
+
     /// The straight desired path as a segment, for drawing.
     fn path_segment(&self, _length: f64) -> Option<[(f64, f64); 2]> {
         None
@@ -108,6 +114,7 @@ pub struct Waypoints {
     pub gain: f64,
     next: usize,
     done_at: Option<f64>,
+    done_state: Option<VehicleState>,
 }
 
 impl Waypoints {
@@ -119,6 +126,7 @@ impl Waypoints {
             gain,
             next: 0,
             done_at: None,
+            done_state: None,
         }
     }
 }
@@ -140,6 +148,7 @@ impl DesiredController for Waypoints {
                 self.next += 1;
                 if self.next == self.points.len() {
                     self.done_at = Some(t);
+                    self.done_state = Some(*own);
                 }
             }
         }
@@ -152,6 +161,10 @@ impl DesiredController for Waypoints {
 
     fn completed_at(&self) -> Option<f64> {
         self.done_at
+    }
+
+    fn completion_state(&self) -> Option<VehicleState> {
+        self.done_state
     }
 }
 

@@ -66,7 +66,8 @@ pub struct VehicleMetrics {
     pub mean_cross_track: Option<f64>,
     /// Max |cross-track error|, units.
     pub max_cross_track: Option<f64>,
-    /// Distance flown minus progress on the task (along-path or toward goal), units.
+    /// Distance flown minus progress on the task (along-path, or toward the goal up to the
+    /// moment it is reached), units.
     pub extra_path_length: Option<f64>,
     /// Time the task was completed (goal reached), s.
     pub time_to_goal: Option<f64>,
@@ -222,7 +223,13 @@ impl Metrics {
             .zip(&self.per_vehicle)
             .zip(states)
             .map(|((v, a), now)| {
-                let progress = v.desired.progress(&v.start, now);
+                // Efficiency up to the goal where there is one: flight after it is not detour.
+                // Speeds are constant, so the distance flown by time t_c is v·t_c.
+                let (end, flown) = match (v.desired.completion_state(), v.desired.completed_at()) {
+                    (Some(s), Some(t_c)) => (s, v.start.speed * t_c),
+                    _ => (*now, a.flown),
+                };
+                let progress = v.desired.progress(&v.start, &end);
                 VehicleMetrics {
                     id: v.id,
                     time_in_conflict: a.conflict,
@@ -238,7 +245,7 @@ impl Metrics {
                     mean_cross_track: (a.cross_samples > 0)
                         .then(|| a.cross_sum / a.cross_samples as f64),
                     max_cross_track: (a.cross_samples > 0).then_some(a.cross_max),
-                    extra_path_length: progress.map(|p| a.flown - p),
+                    extra_path_length: progress.map(|p| flown - p),
                     time_to_goal: v.desired.completed_at(),
                 }
             })

@@ -5,5 +5,6 @@ mod allocation;
 mod common;
 mod compare;
 mod determinism;
+mod metrics;
 mod paper;
 mod theorems;
