@@ -317,7 +317,8 @@ pub struct ScenarioFile {
     pub seed: Option<u64>,
     /// Sensing range, units (default: everyone senses everyone).
     pub sensing_range: Option<Positive>,
-    /// Avoidance policy: "deconflict" (default) or "none".
+    /// Avoidance policy: "deconflict" (default), "orca", "cbf", "bands" or "none"
+    /// (see `docs/comparison.md`).
     pub policy: Option<String>,
     /// Fraction of vehicles (chosen by the seed) that are non-cooperative (default 0).
     pub non_cooperative_fraction: Option<NonNegative>,
