@@ -499,19 +499,7 @@ impl Campaign {
 
     /// Reads and validates a campaign file.
     pub fn load(path: &std::path::Path) -> Result<Self, SimError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| SimError::file(path, e.to_string()))?;
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        Self::parse(&text, &stem).map_err(|e| match e {
-            SimError::File { message, .. } => SimError::file(path, message),
-            SimError::Invalid { field, message } => {
-                SimError::file(path, format!("{field}: {message}"))
-            }
-            other => other,
-        })
+        crate::scenario::load_file(path, Self::parse)
     }
 
     /// Parses and validates campaign text; `default_name` names it if the text does not.

@@ -369,19 +369,7 @@ pub fn policy_by_name(name: &str) -> Result<Box<dyn Avoidance>, SimError> {
 impl Scenario {
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Self, SimError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| SimError::file(path, e.to_string()))?;
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        Self::parse(&text, &stem).map_err(|e| match e {
-            SimError::File { message, .. } => SimError::file(path, message),
-            SimError::Invalid { field, message } => {
-                SimError::file(path, format!("{field}: {message}"))
-            }
-            other => other,
-        })
+        load_file(path, Self::parse)
     }
 
     /// Parses scenario text; `default_name` names it if the text does not.
@@ -518,6 +506,24 @@ impl Scenario {
             policy_by_name(&self.policy)?,
         )
     }
+}
+
+/// Reads `path` and parses it with `parse(text, file stem)`; every error is reported as the
+/// file's, with the field where the parser named one (scenario and campaign files alike).
+pub(crate) fn load_file<T>(
+    path: &Path,
+    parse: impl FnOnce(&str, &str) -> Result<T, SimError>,
+) -> Result<T, SimError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SimError::file(path, e.to_string()))?;
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    parse(&text, &stem).map_err(|e| match e {
+        SimError::File { message, .. } => SimError::file(path, message),
+        SimError::Invalid { field, message } => SimError::file(path, format!("{field}: {message}")),
+        other => other,
+    })
 }
 
 fn build_desired(
