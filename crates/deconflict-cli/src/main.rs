@@ -1,6 +1,8 @@
 //! The `deconflict` command: glue between the command line and the libraries
 //! (`deconflict`, `deconflict-sim`, `deconflict-plot`). See `deconflict --help`.
 #![forbid(unsafe_code)]
+// Doc comments here are clap help text, where `[...]` marks optional parts, not links.
+#![allow(rustdoc::broken_intra_doc_links)]
 
 mod bands;
 mod bench;
