@@ -8,6 +8,7 @@
 use std::collections::BTreeSet;
 
 use deconflict::VehicleState;
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::world::{Vehicle, VehicleStep};
@@ -73,6 +74,31 @@ pub struct VehicleMetrics {
     pub time_to_goal: Option<f64>,
 }
 
+/// Vehicles per parallel work item (as in the world).
+const CHUNK: usize = 512;
+
+/// One work item's share of the pair scan.
+#[derive(Clone, Copy, Debug, Default)]
+struct Scan {
+    best: Option<(f64, usize, u32)>,
+    conflict: bool,
+    collision: bool,
+}
+
+impl Scan {
+    fn of(first: usize, steps: &[VehicleStep]) -> Self {
+        let mut scan = Scan::default();
+        for (k, s) in steps.iter().enumerate() {
+            if s.nearest_index != u32::MAX && scan.best.is_none_or(|b| s.nearest < b.0) {
+                scan.best = Some((s.nearest, first + k, s.nearest_index));
+            }
+            scan.conflict |= s.conflicted;
+            scan.collision |= s.collisions_above > 0;
+        }
+        scan
+    }
+}
+
 #[derive(Clone, Debug, Default)]
 struct Accumulator {
     conflict: f64,
@@ -85,6 +111,39 @@ struct Accumulator {
     cross_sum: f64,
     cross_max: f64,
     cross_samples: u32,
+}
+
+impl Accumulator {
+    /// One instant of one vehicle.
+    fn add(&mut self, at: PairObservation, s: &VehicleStep, state: &VehicleState) {
+        if let Some(d) = s.cross_track {
+            self.cross_sum += d.abs();
+            self.cross_max = self.cross_max.max(d.abs());
+            self.cross_samples += 1;
+        }
+        if at.last {
+            return;
+        }
+        let c = &s.command;
+        self.conflict += if s.conflicted { at.dt } else { 0.0 };
+        self.desired += if c.follows_desired { at.dt } else { 0.0 };
+        self.effort += c.u * c.u * at.dt;
+        self.deviation += (c.u - c.u_desired).abs() * at.dt;
+        self.flown += state.speed * at.dt;
+        let sign = if c.u > 1e-9 {
+            1
+        } else if c.u < -1e-9 {
+            -1
+        } else {
+            0
+        };
+        if sign != 0 {
+            if self.last_sign != 0 && sign != self.last_sign {
+                self.sign_changes += 1;
+            }
+            self.last_sign = sign;
+        }
+    }
 }
 
 /// All metrics of a run.
@@ -101,6 +160,7 @@ pub struct Metrics {
     relapses: usize,
     flown_time: f64,
     per_vehicle: Vec<Accumulator>,
+    scans: Vec<Scan>,
     results: Vec<VehicleMetrics>,
 }
 
@@ -118,25 +178,33 @@ impl Metrics {
         states: &[VehicleState],
         steps: &[VehicleStep],
         collision_partners: impl Fn(usize, &mut dyn FnMut(usize)),
-        cross_track: impl Fn(usize) -> Option<f64>,
     ) {
-        // Closest pair: deterministic minimum (distance, then lower index pair).
+        // Closest pair: the first vehicle (lowest index) with the smallest distance. Each work
+        // item scans its slice, and the items are combined in order, so the answer does not
+        // depend on the number of threads.
+        let items = steps.len().div_ceil(CHUNK).max(1);
+        self.scans.clear();
+        self.scans.resize(items, Scan::default());
+        if items == 1 {
+            self.scans[0] = Scan::of(0, steps);
+        } else {
+            steps
+                .par_chunks(CHUNK)
+                .zip(self.scans.par_iter_mut())
+                .enumerate()
+                .for_each(|(c, (chunk, scan))| *scan = Scan::of(c * CHUNK, chunk));
+        }
         let mut best: Option<(f64, usize, u32)> = None;
         let mut any_conflict = false;
         let mut any_collision = false;
-        for (i, s) in steps.iter().enumerate() {
-            if s.nearest_index != u32::MAX {
-                let cand = (s.nearest, i, s.nearest_index);
-                let better = match best {
-                    None => true,
-                    Some(b) => cand.0 < b.0,
-                };
-                if better {
+        for scan in &self.scans {
+            if let Some(cand) = scan.best {
+                if best.is_none_or(|b| cand.0 < b.0) {
                     best = Some(cand);
                 }
             }
-            any_conflict |= s.conflicted;
-            any_collision |= s.collisions_above > 0;
+            any_conflict |= scan.conflict;
+            any_collision |= scan.collision;
         }
         if let Some((d, i, j)) = best {
             if self.min_separation.is_none_or(|m| d < m.distance) {
@@ -172,34 +240,19 @@ impl Metrics {
             }
         }
         core::mem::swap(&mut self.colliding_now, &mut self.colliding_next);
-        for (i, (s, acc)) in steps.iter().zip(self.per_vehicle.iter_mut()).enumerate() {
-            if let Some(d) = cross_track(i) {
-                acc.cross_sum += d.abs();
-                acc.cross_max = acc.cross_max.max(d.abs());
-                acc.cross_samples += 1;
-            }
-            if at.last {
-                continue;
-            }
-            let c = &s.command;
-            acc.conflict += if s.conflicted { at.dt } else { 0.0 };
-            acc.desired += if c.follows_desired { at.dt } else { 0.0 };
-            acc.effort += c.u * c.u * at.dt;
-            acc.deviation += (c.u - c.u_desired).abs() * at.dt;
-            acc.flown += states[i].speed * at.dt;
-            let sign = if c.u > 1e-9 {
-                1
-            } else if c.u < -1e-9 {
-                -1
-            } else {
-                0
-            };
-            if sign != 0 {
-                if acc.last_sign != 0 && sign != acc.last_sign {
-                    acc.sign_changes += 1;
+        let update =
+            |(accs, (steps, states)): (&mut [Accumulator], (&[VehicleStep], &[VehicleState]))| {
+                for ((acc, s), state) in accs.iter_mut().zip(steps).zip(states) {
+                    acc.add(at, s, state);
                 }
-                acc.last_sign = sign;
-            }
+            };
+        if items == 1 {
+            update((&mut self.per_vehicle, (steps, states)));
+        } else {
+            self.per_vehicle
+                .par_chunks_mut(CHUNK)
+                .zip(steps.par_chunks(CHUNK).zip(states.par_chunks(CHUNK)))
+                .for_each(update);
         }
         if !at.last {
             self.collisions.time_inside += self.colliding_now.len() as f64 * at.dt;

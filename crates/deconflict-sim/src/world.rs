@@ -475,11 +475,8 @@ impl World {
         }
         let (states, steps, vehicles, grid) =
             (&self.states, &self.steps, &self.vehicles, &self.grid);
-        self.metrics.observe(
-            observation,
-            states,
-            steps,
-            |i, visit| {
+        self.metrics
+            .observe(observation, states, steps, |i, visit| {
                 // Only vehicles that reported a collision (rare) are rescanned, to name the
                 // pairs; a colliding pair is always within one grid cell's reach.
                 let pi = states[i].position;
@@ -489,9 +486,7 @@ impl World {
                         visit(j);
                     }
                 });
-            },
-            |i| steps[i].cross_track,
-        );
+            });
         Ok(())
     }
 
