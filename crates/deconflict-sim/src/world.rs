@@ -508,8 +508,19 @@ impl World {
         }
         self.step_index += 1;
         let t = self.time();
-        for (v, s) in self.vehicles.iter_mut().zip(&self.states) {
-            v.desired.advance(s, t);
+        // Each vehicle's mission progress is its own: order does not matter.
+        let advance_all = |(vehicles, states): (&mut [Vehicle], &[VehicleState])| {
+            for (v, s) in vehicles.iter_mut().zip(states) {
+                v.desired.advance(s, t);
+            }
+        };
+        if self.vehicles.len() <= CHUNK {
+            advance_all((&mut self.vehicles, &self.states));
+        } else {
+            self.vehicles
+                .par_chunks_mut(CHUNK)
+                .zip(self.states.par_chunks(CHUNK))
+                .for_each(advance_all);
         }
     }
 
