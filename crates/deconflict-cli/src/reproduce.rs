@@ -5,8 +5,8 @@ use std::time::Instant;
 
 use anyhow::Result;
 use deconflict_sim::{
-    paper_claims, report_markdown, rounding_relapse_note, seed_sweep, sweep_collision_note,
-    world_bands, PaperRuns, Recording, RelapseCounter, RunEvidence, Scenario, SimError, World,
+    paper_claims, report_markdown, seed_sweep, sweep_collision_note, world_bands, PaperRuns,
+    Recording, RunEvidence, Scenario, SimError, World,
 };
 
 use crate::cli::ReproduceArgs;
@@ -40,29 +40,23 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     let out = OutDir::create(&args.out)?;
 
     let started = Instant::now();
-    let (rec_sym, rec_rand, bands, sweep, relapses) = pool
+    let (rec_sym, rec_rand, bands, sweep) = pool
         .install(|| -> Result<_, SimError> {
-            let mut relapses = [RelapseCounter::default(); 3];
             let mut rec_sym = Recording::new(&w_sym, 1);
             w_sym.run(|w| {
                 rec_sym.observe(w);
-                relapses[0].observe(w);
                 Ok(())
             })?;
             let mut rec_rand = Recording::new(&w_rand, 1);
             let mut bands = Vec::new();
             w_rand.run(|w| {
                 rec_rand.observe(w);
-                relapses[1].observe(w);
                 bands.push(world_bands(w, CYAN)?.bands);
                 Ok(())
             })?;
-            w_head.run(|w| {
-                relapses[2].observe(w);
-                Ok(())
-            })?;
+            w_head.run(|_| Ok(()))?;
             let sweep = seed_sweep(&random, &seeds)?;
-            Ok((rec_sym, rec_rand, bands, sweep, relapses))
+            Ok((rec_sym, rec_rand, bands, sweep))
         })
         .map_err(|e| anyhow::anyhow!("simulation failed: {}", one_line(&e.to_string())))?;
     let simulated = started.elapsed().as_secs_f64();
@@ -122,12 +116,10 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
         symmetric: RunEvidence {
             recording: &rec_sym,
             metrics: w_sym.metrics(),
-            relapses: relapses[0],
         },
         random: RunEvidence {
             recording: &rec_rand,
             metrics: w_rand.metrics(),
-            relapses: relapses[1],
         },
         random_seed: random.seed,
         cyan: CYAN,
@@ -135,7 +127,6 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
         head_on: RunEvidence {
             recording: &Recording::default(),
             metrics: w_head.metrics(),
-            relapses: relapses[2],
         },
         head_on_separation: (head_start[1] - head_start[0]).length(),
     };
@@ -143,7 +134,6 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     let mut notes = notes(&symmetric, &random, &seeds, &w_sym);
     let d_min = deconflict::theorem2_min_separation(runs.speed, params.u_max, params.d_sep)?;
     notes.extend(sweep_collision_note(&sweep, d_min));
-    notes.extend(rounding_relapse_note(&sweep));
     let report = report_markdown(&command, &claims, &notes);
     out.write("REPORT.md", report.as_bytes())?;
     let total = started.elapsed().as_secs_f64();

@@ -50,8 +50,8 @@ pub use neighbours::Grid;
 pub use orca::Orca;
 pub use paper::{
     control_release_time, follows_after_sign_change, max_u_spread, paper_claims,
-    quasi_steady_gamma, report_markdown, rounding_relapse_note, seed_sweep, sweep_collision_note,
-    Claim, PaperRuns, RelapseCounter, RunEvidence, SeedRun, RELATIVE_SPEED_FLOOR,
+    quasi_steady_gamma, report_markdown, seed_sweep, sweep_collision_note, Claim, PaperRuns,
+    RunEvidence, SeedRun,
 };
 pub use policy::{fly_desired, Avoidance, Command, Deconflict, NoAvoidance, Scratch};
 pub use record::{push_f64, ParamsRecord, Recording, RunSummary, TrajectoryCsv, VehicleSeries};
@@ -62,4 +62,4 @@ pub use summary::{
     quantile, wilson_interval, GroupSummary, SizeSummary, Spread, Summary, DEEP, Z95,
 };
 pub use variants::{AsymmetricDeconflict, OrcaWithMargin};
-pub use world::{Settings, Vehicle, VehicleStep, World};
+pub use world::{Settings, Vehicle, VehicleStep, World, RELATIVE_SPEED_FLOOR};

@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! (a) Fig. 5   all conflicts resolved after a quarter second      first_conflict_free_time ≤ 0.3 s
-//! (b) Fig. 5/7 conflict- and collision-free from then on          relapses = 0 (relative speed ≤ 1e−9 is 0),
+//! (b) Fig. 5/7 conflict- and collision-free from then on          relapses = 0 (Metrics, rounding floor 1e−12),
 //!                                                                 min separation ≥ d_sep; also over 100 seeds
 //! (c) Fig. 6   identical control inputs for all six vehicles      max_t (max_i u − min_i u) ≤ 1e−9 rad/s
 //! (d) Fig. 6   receding cones let the control change at ≈ 8 s     first t > 1 s with |u_0| > 0.1 rad/s, 8 ± 1 s
@@ -22,50 +22,7 @@ use crate::error::SimError;
 use crate::metrics::Metrics;
 use crate::record::Recording;
 use crate::scenario::Scenario;
-
-/// Relative speeds ‖v_i − v_j‖ at or below this (units/s) count as zero in
-/// [`RelapseCounter`]: two vehicles flying parallel, whose velocity vectors differ only by
-/// the rounding of sin/cos (≈ 1e−16), would otherwise be "in conflict" with a closest approach
-/// 1e16 s away.
-pub const RELATIVE_SPEED_FLOOR: f64 = 1e-9;
-
-/// Counts relapses like [`Metrics::relapses`], but with relative speeds at or below
-/// [`RELATIVE_SPEED_FLOOR`] taken as zero (no conflict): an instant after the first
-/// conflict-free one with a collision (Definition 1, sum of radii) or a conflict
-/// (Definition 2) between any two vehicles.
-///
-/// # Runtime
-/// O(n²) per observed instant: meant for the paper's six-vehicle runs.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct RelapseCounter {
-    /// First conflict-free instant by this count, s.
-    pub first_free: Option<f64>,
-    /// Instants after it with a conflict or collision.
-    pub relapses: usize,
-}
-
-impl RelapseCounter {
-    /// Observes the world's current instant (call from [`crate::World::run`]'s `on_frame`).
-    pub fn observe(&mut self, world: &crate::World) {
-        let (states, vehicles) = (world.states(), world.vehicles());
-        let n = states.len();
-        let troubled = (0..n).any(|i| {
-            (i + 1..n).any(|j| {
-                let d_sep = vehicles[i].radius + vehicles[j].radius;
-                if deconflict::is_collision(&states[i], &states[j], d_sep) {
-                    return true;
-                }
-                let (r, v) = deconflict::relative(&states[i], &states[j]);
-                v.length() > RELATIVE_SPEED_FLOOR && deconflict::conflict_relative(r, v, d_sep)
-            })
-        });
-        match (troubled, self.first_free) {
-            (false, None) => self.first_free = Some(world.time()),
-            (true, Some(_)) => self.relapses += 1,
-            _ => {}
-        }
-    }
-}
+use crate::world::RELATIVE_SPEED_FLOOR;
 
 /// One row of the claims table.
 #[derive(Clone, Debug, PartialEq)]
@@ -91,8 +48,6 @@ pub struct RunEvidence<'a> {
     pub recording: &'a Recording,
     /// The run's metrics.
     pub metrics: &'a Metrics,
-    /// Relapses with the relative-speed floor.
-    pub relapses: RelapseCounter,
 }
 
 /// Everything the claims are measured on.
@@ -238,9 +193,6 @@ pub struct SeedRun {
     /// Instants after the first conflict-free one with a conflict or collision
     /// ([`Metrics::relapses`]).
     pub relapses: usize,
-    /// The same with relative speeds ≤ [`RELATIVE_SPEED_FLOOR`] taken as zero
-    /// ([`RelapseCounter`]).
-    pub floor_relapses: usize,
 }
 
 /// Runs `scenario` with each of `seeds` (in parallel; results in seed order).
@@ -260,11 +212,7 @@ pub fn seed_sweep(scenario: &Scenario, seeds: &[u64]) -> Result<Vec<SeedRun>, Si
                 .enumerate()
                 .flat_map(|(i, a)| starts[i + 1..].iter().map(move |b| (*b - *a).length()))
                 .reduce(f64::min);
-            let mut counter = RelapseCounter::default();
-            world.run(|w| {
-                counter.observe(w);
-                Ok(())
-            })?;
+            world.run(|_| Ok(()))?;
             let (states, vehicles) = (world.states(), world.vehicles());
             let in_collision_at_end = (0..states.len()).any(|i| {
                 (i + 1..states.len()).any(|j| {
@@ -281,7 +229,6 @@ pub fn seed_sweep(scenario: &Scenario, seeds: &[u64]) -> Result<Vec<SeedRun>, Si
                 closest_start,
                 in_collision_at_end,
                 relapses: m.relapses(),
-                floor_relapses: counter.relapses,
             })
         })
         .collect()
@@ -317,7 +264,7 @@ pub fn sweep_collision_note(seeds: &[SeedRun], d_min: f64) -> Option<String> {
          (Sec. IV-B: resolution from conflict is \"good, but not proven\")",
         hit.len(),
         seeds.len(),
-        if hit.iter().all(|r| r.floor_relapses == 0) {
+        if hit.iter().all(|r| r.relapses == 0) {
             ", none after becoming conflict-free"
         } else {
             ""
@@ -345,33 +292,6 @@ pub fn sweep_collision_note(seeds: &[SeedRun], d_min: f64) -> Option<String> {
     Some(note)
 }
 
-/// A sentence on relapses that only the raw Definition 2 check sees, if any.
-pub fn rounding_relapse_note(seeds: &[SeedRun]) -> Option<String> {
-    let only_raw: Vec<String> = seeds
-        .iter()
-        .filter(|r| r.relapses > 0 && r.floor_relapses == 0)
-        .map(|r| {
-            let unit = if r.relapses == 1 {
-                "instant"
-            } else {
-                "instants"
-            };
-            format!("seed {}: {} {unit}", r.seed, r.relapses)
-        })
-        .collect();
-    (!only_raw.is_empty()).then(|| {
-        format!(
-            "The simulator's metric counts relapses in {} seed(s) ({}) that vanish when relative \
-             speeds ≤ {RELATIVE_SPEED_FLOOR:e} units/s count as zero: a pair flying parallel \
-             with headings equal up to rounding (e.g. one unwrapped by 2π) has a relative \
-             speed of ~1e-16, and Definition 2 without a floor calls that a conflict with the \
-             closest approach some 1e16 s away.",
-            only_raw.len(),
-            only_raw.join("; ")
-        )
-    })
-}
-
 fn secs(t: Option<f64>) -> String {
     t.map_or_else(|| "never".to_string(), |t| format!("{t:.2} s"))
 }
@@ -381,29 +301,24 @@ fn safety(id: &'static str, source: &'static str, run: RunEvidence, d_sep: f64) 
     let min = m.min_separation().map(|s| s.distance);
     let collisions = m.collisions().events;
     let free = m.first_conflict_free_time();
-    let floor_relapses = run.relapses.relapses;
+    let relapses = m.relapses();
     Claim {
         id,
         source,
         claim: "after that, the vehicles remain conflict- and collision-free for the rest of \
                 the simulation (Theorem 1)",
         measured: format!(
-            "conflict-free from {}; relapses after it: {} ({} by the simulator's raw \
-             Definition 2 check); {} collisions; min separation {}",
+            "conflict-free from {}; relapses after it: {}; {} collisions; min separation {}",
             secs(free),
-            floor_relapses,
-            m.relapses(),
+            relapses,
             collisions,
             min.map_or_else(|| "-".into(), |d| format!("{d:.4}")),
         ),
         tolerance: format!(
-            "0 relapses (relative speed ≤ {RELATIVE_SPEED_FLOOR:e} units/s counts as 0), \
-             0 collisions, min separation ≥ d_sep = {d_sep}"
+            "0 relapses (relative speeds below {RELATIVE_SPEED_FLOOR:e} of the speeds count \
+             as 0), 0 collisions, min separation ≥ d_sep = {d_sep}"
         ),
-        pass: free.is_some()
-            && floor_relapses == 0
-            && collisions == 0
-            && min.is_some_and(|d| d >= d_sep),
+        pass: free.is_some() && relapses == 0 && collisions == 0 && min.is_some_and(|d| d >= d_sep),
     }
 }
 
@@ -431,10 +346,9 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
         .iter()
         .filter(|r| r.first_conflict_free_time.is_some())
         .collect();
-    let raw = resolved.iter().filter(|r| r.relapses > 0).count();
     let relapsing: Vec<String> = resolved
         .iter()
-        .filter(|r| r.floor_relapses > 0)
+        .filter(|r| r.relapses > 0)
         .map(|r| r.seed.to_string())
         .collect();
     claims.push(Claim {
@@ -442,8 +356,7 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
         source: "Sec. V, Theorem 1",
         claim: "(same claim, for the generator: once conflict-free, always conflict-free)",
         measured: format!(
-            "{} of {} other seeds become conflict-free; {} of those relapse{} ({raw} by the \
-             simulator's raw Definition 2 check)",
+            "{} of {} other seeds become conflict-free; {} of those relapse{}",
             resolved.len(),
             runs.seeds.len(),
             relapsing.len(),
@@ -454,8 +367,8 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
             },
         ),
         tolerance: format!(
-            "0 relapses in every seed that becomes conflict-free (relative speed ≤ \
-             {RELATIVE_SPEED_FLOOR:e} units/s counts as 0)"
+            "0 relapses in every seed that becomes conflict-free (relative speeds below \
+             {RELATIVE_SPEED_FLOOR:e} of the speeds count as 0)"
         ),
         pass: !resolved.is_empty() && relapsing.is_empty(),
     });

@@ -125,6 +125,12 @@ struct Pre {
     u_desired: f64,
 }
 
+/// Relative speeds below this fraction of the two speeds count as zero in the metrics'
+/// conflict check. Two vehicles flying parallel at equal speed differ in velocity only by the
+/// rounding of sin/cos (e.g. headings ψ and ψ + 2π), ~1e-16: Definition 2 taken literally
+/// would call that a conflict with the closest approach some 10¹⁶ s ahead.
+pub const RELATIVE_SPEED_FLOOR: f64 = 1e-12;
+
 /// Vehicles per parallel work item. Each item keeps its own [`Worker`] across steps, so
 /// buffers stop growing after the first steps (no allocation per step in steady state).
 const CHUNK: usize = 512;
@@ -573,11 +579,10 @@ fn observe(
                 step.collisions_above += 1;
             }
         } else if !step.conflicted {
-            // Two vehicles flying parallel at equal speed differ in velocity by rounding
-            // (e.g. headings ψ and ψ + 2π), ~1e-16: Definition 2 would see a "conflict"
-            // 10¹⁶ s ahead. Relative speeds below 1e-12 of the speeds count as zero.
             let v = own_velocity - s.velocity;
-            let floor = 1e-24 * (own_velocity.length_squared() + s.velocity.length_squared());
+            let floor = RELATIVE_SPEED_FLOOR
+                * RELATIVE_SPEED_FLOOR
+                * (own_velocity.length_squared() + s.velocity.length_squared());
             step.conflicted =
                 v.length_squared() > floor && deconflict::conflict_relative(r, v, s.d_sep);
         }
