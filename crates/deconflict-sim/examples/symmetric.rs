@@ -1,4 +1,6 @@
-//! The paper's symmetric scenario (Fig. 5), printed as a few lines of numbers.
+//! The paper's symmetric scenario (Fig. 5) built in code rather than from a file: six
+//! vehicles on a circle of radius 8 heading for the centre, path following eq. (43).
+//! Asserts the paper's claims, so it fails loudly if the law regresses.
 use deconflict::{Params, VehicleState};
 use deconflict_sim::{PathFollowing, Settings, Vehicle, World};
 
@@ -24,32 +26,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         sensing_range: None,
     };
     let mut world = World::new(settings, vehicles)?;
-    let mut max_spread: f64 = 0.0;
+    let mut spread: f64 = 0.0;
     world.run(|w| {
-        let u: Vec<f64> = w.steps().iter().map(|s| s.command.u).collect();
-        let spread =
-            u.iter().cloned().fold(f64::MIN, f64::max) - u.iter().cloned().fold(f64::MAX, f64::min);
-        max_spread = max_spread.max(spread);
-        if w.step_index() % 100 == 0 {
-            let s = w.steps()[0];
-            println!(
-                "t={:5.2} u={:+.4} ud={:+.4} g+={:+.4} g-={:+.4} conf={}",
-                w.time(),
-                s.command.u,
-                s.command.u_desired,
-                s.command.gamma_plus,
-                s.command.gamma_minus,
-                s.conflicted
-            );
-        }
+        let u = w.steps().iter().map(|s| s.command.u);
+        let (lo, hi) = u.fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(x), b.max(x)));
+        spread = spread.max(hi - lo);
         Ok(())
     })?;
     let m = world.metrics();
-    println!(
-        "min sep {:?}\nfirst free {:?}\ncollisions {:?}\nmax spread of u {max_spread:e}",
-        m.min_separation(),
-        m.first_conflict_free_time(),
-        m.collisions()
-    );
+    let free = m.first_conflict_free_time().ok_or("never conflict-free")?;
+    let closest = m.min_separation().ok_or("no pair sensed")?.distance;
+    println!("conflict-free at {free} s, closest approach {closest:.4}, control spread {spread:e}");
+    assert!(free <= 0.3);
+    assert!(closest >= 2.0);
+    assert!(spread <= 1e-9);
     Ok(())
 }
