@@ -120,11 +120,6 @@ impl Grid {
     pub fn order(&self) -> &[u32] {
         &self.order
     }
-
-    /// Heap bytes held.
-    pub fn heap_bytes(&self) -> usize {
-        4 * (self.starts.capacity() + self.order.capacity() + self.cell_of.capacity())
-    }
 }
 
 #[cfg(test)]
