@@ -209,8 +209,12 @@ pub(crate) fn push_cone(
     let d = other.d_sep;
     let dist_sq = r.length_squared();
     let d_sq = d * d;
-    // Equal speeds: the trigonometry-free path. Edge vectors are left unnormalised (only
-    // directions matter): u± = r·L ± r⊥·d has length ‖r‖², and the bounds on ‖r‖ and v keep
+    // Equal speeds: the trigonometry-free path. With q = r·conj(e_j) and L = √(‖r‖² − d²),
+    // the edge rays are u± = r·(L ± i d) (complex numbers), so
+    //   u±·e_j = Re(q·(L ± i d)) = q.x L ∓ q.y d                     (validity, eq. (22))
+    //   e(ψ±)·conj(e(ψ_i)) = −u±²·conj(e_j)·conj(e(ψ_i)) = W·(a ± i b)  (eq. (21), relative)
+    // with W = −r·q·conj(e(ψ_i)), a = ‖r‖² − 2d², b = 2Ld: one square root, no trigonometry.
+    // Vectors are left unnormalised (only directions matter); the bounds on ‖r‖ and v keep
     // every product far from overflow and underflow.
     if own.speed == other.speed
         && own.speed >= 1e-100
@@ -218,29 +222,38 @@ pub(crate) fn push_cone(
         && dist_sq <= 1e60
         && d >= 1e-60
     {
-        let tangent = ((dist_sq - d_sq).max(0.0)).sqrt();
-        let r_perp = Vec2::new(-r.y, r.x);
-        let up = r * tangent + r_perp * d;
-        let um = r * tangent - r_perp * d;
         let e_j = other.velocity;
-        let valid_up = up.dot(e_j) < 0.0;
-        let valid_um = um.dot(e_j) < 0.0;
+        let q = mul_conj(r, e_j);
+        let tangent = ((dist_sq - d_sq).max(0.0)).sqrt();
+        let (along, across) = (q.x * tangent, q.y * d);
+        let valid_up = along - across < 0.0;
+        let valid_um = along + across < 0.0;
         if !valid_up && !valid_um {
             return false;
         }
-        let edge = |u: Vec2| -mul_conj(mul(u, u), e_j);
-        let hi = if valid_up { edge(up) } else { e_j };
-        let lo = if valid_um { edge(um) } else { e_j };
+        let w = -mul_conj(mul(r, q), own_dir);
+        let (a, b) = (dist_sq - 2.0 * d_sq, 2.0 * tangent * d);
+        let (wa, wb) = (w * a, w * b);
+        let at_psi_j = mul_conj(e_j, own_dir);
+        let hi = if valid_up {
+            Vec2::new(wa.x - wb.y, wa.y + wb.x)
+        } else {
+            at_psi_j
+        };
+        let lo = if valid_um {
+            Vec2::new(wa.x + wb.y, wa.y - wb.x)
+        } else {
+            at_psi_j
+        };
         // Width ≥ π? Both edges valid: 4α ≥ π ⇔ sin α ≥ cos α ⇔ d ≥ L. One edge at ψ_j:
-        // compare the valid ray with the centre −e_j of the reachable half circle.
+        // compare the valid ray with the centre −e_j of the reachable half circle,
+        // (−e_j) × u± = −(q.y L ± q.x d).
         let large = match (valid_up, valid_um) {
             (true, true) => d >= tangent,
-            (true, false) => (-e_j).cross(up) >= 0.0,
-            _ => (-e_j).cross(um) <= 0.0,
+            (true, false) => q.y * tangent + q.x * d <= 0.0,
+            _ => q.y * tangent - q.x * d >= 0.0,
         };
-        let rel_lo = mul_conj(lo, own_dir);
-        let rel_hi = mul_conj(hi, own_dir);
-        if let Some(arc) = FastArc::new(rel_lo, rel_hi, large, index) {
+        if let Some(arc) = FastArc::new(lo, hi, large, index) {
             arcs.push(arc);
         }
         return dist_sq < d_sq;
@@ -268,12 +281,29 @@ pub(crate) fn push_cone(
     cone.inside_separation
 }
 
+/// Passes of the sort-free conflict search (`conflict_gammas`) before it gives up and sorts.
+/// Each pass absorbs every arc touching the growing united arc; two or three passes are
+/// typical, eight bounds the worst case (a long chain of barely overlapping cones) at
+/// O(8k) before the O(k log k) sort.
+const MAX_PASSES: usize = 8;
+
 /// Computes γ± of `cones` by the rules of [`united_gammas`](crate::united_gammas).
 ///
-/// When no arc contains the own heading, the free gap around it is bounded by the smallest
-/// start and the largest end, whatever the union looks like: γ± cost O(k) and no sort. The
-/// union is built (into `arcs`, with `keys` as scratch) only in conflict, and on the rare
-/// boundary cases where the merge tolerance or a full-circle arc could change the answer.
+/// γ± depend on only two things: the free gap around the own heading or, in conflict, the
+/// united arc containing it and the gaps on both sides of that arc. Neither needs the whole
+/// union in order:
+/// * **Free:** no arc contains the heading; the gap is bounded by the smallest start and
+///   the largest end, whatever the union looks like: O(k), no sort.
+/// * **Conflict:** the united arc containing the heading is grown from the arcs containing
+///   it by absorbing every arc that touches it (within the merge tolerance, as the sorted
+///   sweep of [`unite`] merges), pass after pass until a pass adds nothing (see
+///   `conflict_gammas`). The gaps beside it end at the smallest start and the largest end of
+///   the arcs left outside.
+///
+/// The union is built by
+/// sorting (into `arcs`, with `keys` as scratch) only on rare cases: a (nearly) full-circle
+/// arc, a gap at the heading narrower than the merge tolerance, or a chain of arcs that does
+/// not close within [`MAX_PASSES`] passes.
 pub(crate) fn fast_gammas(
     cones: &[FastArc],
     keys: &mut Vec<u128>,
@@ -289,30 +319,154 @@ pub(crate) fn fast_gammas(
             minus_source: None,
         };
     }
-    let (mut first, mut last) = (&cones[0], &cones[0]);
-    let mut simple = true;
-    for a in cones {
-        // Containing the heading, or (nearly) the whole circle: needs the union.
-        simple &= a.end <= 4.0 && a.end - a.start < 4.0 - MERGE_TOLERANCE;
-        if a.start < first.start {
-            first = a;
-        }
-        if a.end > last.end {
-            last = a;
-        }
+    let mut first = Extreme::lowest_start();
+    let mut last = Extreme::highest_end();
+    let mut inner = (Extreme::lowest_start(), Extreme::highest_end());
+    let mut near_full = false;
+    for (i, a) in cones.iter().enumerate() {
+        near_full |= a.end - a.start >= 4.0 - MERGE_TOLERANCE;
+        first.take_lower(a.start, i, true);
+        last.take_higher(a.end, i, true);
+        let contains = a.end > 4.0;
+        inner.0.take_lower(a.start, i, contains);
+        inner.1.take_higher(a.end, i, contains);
     }
-    // A gap around the heading narrower than the merge tolerance is united away.
-    if simple && first.start + 4.0 > last.end + MERGE_TOLERANCE {
-        return Gammas {
-            gamma_plus: cw(last.hi),
-            gamma_minus: ccw(first.lo),
-            situation: Situation::Free,
-            plus_source: Some(last.end_source),
-            minus_source: Some(first.start_source),
-        };
+    if !near_full {
+        if inner.1.value <= 4.0 {
+            // Free, unless the gap around the heading is narrower than the merge tolerance.
+            if first.value + 4.0 > last.value + MERGE_TOLERANCE {
+                let (first, last) = (&cones[first.index], &cones[last.index]);
+                return Gammas {
+                    gamma_plus: cw(last.hi),
+                    gamma_minus: ccw(first.lo),
+                    situation: Situation::Free,
+                    plus_source: Some(last.end_source),
+                    minus_source: Some(first.start_source),
+                };
+            }
+        } else if let Some(gammas) = conflict_gammas(cones, inner.0, inner.1) {
+            return gammas;
+        }
     }
     unite(cones, keys, arcs);
     gammas_of_united(arcs)
+}
+
+/// A running minimum or maximum over arcs and the arc that holds it (first in input order
+/// among equals).
+#[derive(Clone, Copy)]
+struct Extreme {
+    value: f64,
+    index: usize,
+}
+
+impl Extreme {
+    fn lowest_start() -> Self {
+        Extreme {
+            value: f64::INFINITY,
+            index: 0,
+        }
+    }
+
+    fn highest_end() -> Self {
+        Extreme {
+            value: f64::NEG_INFINITY,
+            index: 0,
+        }
+    }
+
+    #[inline(always)]
+    fn take_lower(&mut self, value: f64, index: usize, eligible: bool) {
+        if eligible & (value < self.value) {
+            self.index = index;
+            self.value = value;
+        }
+    }
+
+    #[inline(always)]
+    fn take_higher(&mut self, value: f64, index: usize, eligible: bool) {
+        if eligible & (value > self.value) {
+            self.index = index;
+            self.value = value;
+        }
+    }
+}
+
+/// γ± in conflict: grows the united arc [lo, hi] (pseudo-angles, lo ∈ [0, 4), hi > 4) from
+/// the arcs containing the heading, then reads the exits and the gaps beside it. `None` if
+/// the arc is still growing after [`MAX_PASSES`] passes (the caller sorts instead).
+///
+/// An arc (s, e) touches [lo, hi] within the merge tolerance as itself when lo ≤ e + tol (its
+/// start s < 4 < hi always is below hi), and one turn on, (s + 4, e + 4), when
+/// s + 4 ≤ hi + tol — the two cases [`unite`] handles by its sweep and by swallowing the
+/// first arcs into the last. The comparisons are written as that sweep writes them. An arc
+/// reaching a turn back, (s − 4, e − 4), would make [lo, hi] a full circle, which the
+/// surrounded test catches through e ≤ hi.
+fn conflict_gammas(cones: &[FastArc], seed_lo: Extreme, seed_hi: Extreme) -> Option<Gammas> {
+    let (mut lo, mut hi) = (seed_lo, seed_hi);
+    for _ in 0..MAX_PASSES {
+        let (lo_before, hi_before) = (lo.value, hi.value);
+        // The arcs left outside: the gap beyond the left exit ends at the smallest start,
+        // the gap beyond the right exit at the largest end.
+        let mut beyond_left = Extreme::lowest_start();
+        let mut beyond_right = Extreme::highest_end();
+        for (i, a) in cones.iter().enumerate() {
+            let touches = lo.value <= a.end + MERGE_TOLERANCE;
+            let touches_wrapped = a.start + 4.0 <= hi.value + MERGE_TOLERANCE;
+            lo.take_lower(a.start, i, touches);
+            hi.take_higher(a.end, i, touches);
+            hi.take_higher(a.end + 4.0, i, touches_wrapped);
+            let outside = !(touches | touches_wrapped);
+            beyond_left.take_lower(a.start, i, outside);
+            beyond_right.take_higher(a.end, i, outside);
+        }
+        let (start, end) = (&cones[lo.index], &cones[hi.index]);
+        if hi.value - lo.value >= 4.0 - MERGE_TOLERANCE {
+            return Some(Gammas {
+                gamma_plus: -PI,
+                gamma_minus: PI,
+                situation: Situation::Surrounded,
+                plus_source: Some(end.end_source),
+                minus_source: Some(start.start_source),
+            });
+        }
+        if lo.value != lo_before || hi.value != hi_before {
+            continue;
+        }
+        let alone = beyond_left.value == f64::INFINITY;
+        let exit_left = ccw(end.hi);
+        let exit_right = cw(start.lo);
+        return Some(if exit_left <= exit_right + TIE_TOLERANCE {
+            // The gap beyond the left exit ends where the next arc starts (if the arc is
+            // alone: where it starts itself, a turn on).
+            let next = if alone {
+                start
+            } else {
+                &cones[beyond_left.index]
+            };
+            Gammas {
+                gamma_plus: -exit_left,
+                gamma_minus: ccw(next.lo),
+                situation: Situation::Conflict { exit: Turn::Left },
+                plus_source: Some(end.end_source),
+                minus_source: Some(next.start_source),
+            }
+        } else {
+            let previous = if alone {
+                end
+            } else {
+                &cones[beyond_right.index]
+            };
+            Gammas {
+                gamma_plus: cw(previous.hi),
+                gamma_minus: -exit_right,
+                situation: Situation::Conflict { exit: Turn::Right },
+                plus_source: Some(previous.end_source),
+                minus_source: Some(start.start_source),
+            }
+        });
+    }
+    None
 }
 
 /// Unites `cones` into disjoint `arcs` in increasing start (the one containing the own
@@ -417,5 +571,77 @@ pub(crate) fn tagged(arc: &FastArc, own_heading: f64) -> TaggedArc {
     TaggedArc {
         arc: arc.absolute(own_heading),
         neighbour: arc.start_source,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// An arc from a start pseudo-angle and a pseudo-width, with edge vectors of those
+    /// pseudo-angles (so that γ± read from the vectors match the pseudo-angles' order).
+    fn arc(start: f64, width: f64, neighbour: usize) -> FastArc {
+        let vector = |p: f64| {
+            let p = p.rem_euclid(4.0);
+            // Inverse of pseudo_angle on the unit-ℓ1 diamond.
+            if p <= 2.0 {
+                Vec2::new(1.0 - p, 1.0 - (1.0 - p).abs())
+            } else {
+                Vec2::new(p - 3.0, -(1.0 - (p - 3.0).abs()))
+            }
+        };
+        FastArc {
+            start,
+            end: start + width,
+            lo: vector(start),
+            hi: vector(start + width),
+            start_source: neighbour,
+            end_source: neighbour,
+        }
+    }
+
+    /// Starts and pseudo-widths; a third of the arcs start exactly where an earlier one
+    /// ends (touching arcs, which the sweep merges), some are slivers, some near-full.
+    fn arcs() -> impl Strategy<Value = Vec<FastArc>> {
+        let one = (
+            0.0..4.0f64,
+            prop_oneof![3 => 1e-9..1.5f64, 1 => 1.5..3.9f64, 1 => 1e-15..1e-9f64],
+            0..3usize,
+        );
+        prop::collection::vec(one, 1..40).prop_map(|raw| {
+            let mut out: Vec<FastArc> = Vec::with_capacity(raw.len());
+            for (i, (start, width, touch)) in raw.into_iter().enumerate() {
+                let start = match (touch, out.last()) {
+                    (0, Some(prev)) => prev.end.rem_euclid(4.0),
+                    _ => start,
+                };
+                out.push(arc(start, width, i));
+            }
+            out
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig {
+            cases: 4096,
+            failure_persistence: None,
+            rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha,
+            ..ProptestConfig::default()
+        })]
+
+        /// The sort-free γ± equal those read from the sorted union, bit for bit: the same
+        /// case and the same edge vectors (ties in edge pseudo-angle aside, which these
+        /// inputs do not produce except by exact touching).
+        #[test]
+        fn sort_free_gammas_equal_the_sorted_union(cones in arcs()) {
+            let (mut keys, mut united) = (Vec::new(), Vec::new());
+            let fast = fast_gammas(&cones, &mut keys, &mut united);
+            unite(&cones, &mut keys, &mut united);
+            let sorted = gammas_of_united(&united);
+            prop_assert_eq!(fast.situation, sorted.situation, "{:?}\n{:?}", fast, sorted);
+            prop_assert_eq!(fast.gamma_plus, sorted.gamma_plus, "{:?}\n{:?}", fast, sorted);
+            prop_assert_eq!(fast.gamma_minus, sorted.gamma_minus, "{:?}\n{:?}", fast, sorted);
+        }
     }
 }
