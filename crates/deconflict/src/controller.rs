@@ -77,6 +77,7 @@ pub struct Controller {
     cones: Vec<FastArc>,
     united: Vec<FastArc>,
     keys: Vec<u128>,
+    outside: Vec<u32>,
 }
 
 impl Controller {
@@ -89,6 +90,7 @@ impl Controller {
             cones: Vec::new(),
             united: Vec::new(),
             keys: Vec::new(),
+            outside: Vec::new(),
         })
     }
 
@@ -184,6 +186,8 @@ impl Controller {
         self.cones.reserve(arcs.saturating_sub(self.cones.len()));
         self.united.reserve(arcs.saturating_sub(self.united.len()));
         self.keys.reserve(arcs.saturating_sub(self.keys.len()));
+        self.outside
+            .reserve(arcs.saturating_sub(self.outside.len()));
     }
 
     fn begin(&mut self, own: &VehicleState) -> Result<(), Error> {
@@ -213,7 +217,12 @@ impl Controller {
 
     fn finish(&mut self, u_desired: f64, separation_violations: usize) -> Result<Decision, Error> {
         let (u_desired_sat, desired_limited) = self.params.saturate_desired(u_desired)?;
-        let gammas = fast_gammas(&self.cones, &mut self.keys, &mut self.united);
+        let gammas = fast_gammas(
+            &self.cones,
+            &mut self.keys,
+            &mut self.united,
+            &mut self.outside,
+        );
         let (u, piece) = control_function_piece(
             gammas.gamma_plus,
             gammas.gamma_minus,

@@ -197,7 +197,7 @@ impl FastArc {
 /// Equal speeds outside d_sep take the trigonometry-free path; every other case (unequal
 /// speeds, static obstacles, inside d_sep, a stopped own vehicle) goes through the radian
 /// reference [`heading_cone`] and converts its arcs.
-#[inline]
+#[inline(always)]
 pub(crate) fn push_cone(
     own: &VehicleState,
     own_dir: Vec2,
@@ -258,6 +258,20 @@ pub(crate) fn push_cone(
         }
         return dist_sq < d_sq;
     }
+    push_reference_cone(own, other, index, arcs)
+}
+
+/// The cases `push_cone` leaves to the radian reference, out of line so that the common
+/// case inlines into the caller's loop without this path's stack frame.
+#[cold]
+#[inline(never)]
+fn push_reference_cone(
+    own: &VehicleState,
+    other: &Neighbour,
+    index: usize,
+    arcs: &mut Vec<FastArc>,
+) -> bool {
+    let d = other.d_sep;
     let cone = heading_cone(own, &other.state(), d);
     for a in cone.arcs() {
         if a.width >= TAU {
@@ -300,14 +314,14 @@ const MAX_PASSES: usize = 8;
 ///   `conflict_gammas`). The gaps beside it end at the smallest start and the largest end of
 ///   the arcs left outside.
 ///
-/// The union is built by
-/// sorting (into `arcs`, with `keys` as scratch) only on rare cases: a (nearly) full-circle
-/// arc, a gap at the heading narrower than the merge tolerance, or a chain of arcs that does
-/// not close within [`MAX_PASSES`] passes.
+/// The union is built by sorting (into `arcs`, with `keys` as scratch) only in rare cases: a
+/// (nearly) full-circle arc, a gap at the heading narrower than the merge tolerance, or a
+/// chain of arcs that does not close within [`MAX_PASSES`] passes. `outside` is scratch.
 pub(crate) fn fast_gammas(
     cones: &[FastArc],
     keys: &mut Vec<u128>,
     arcs: &mut Vec<FastArc>,
+    outside: &mut Vec<u32>,
 ) -> Gammas {
     arcs.clear();
     if cones.is_empty() {
@@ -344,7 +358,7 @@ pub(crate) fn fast_gammas(
                     minus_source: Some(first.start_source),
                 };
             }
-        } else if let Some(gammas) = conflict_gammas(cones, inner.0, inner.1) {
+        } else if let Some(gammas) = conflict_gammas(cones, inner.0, inner.1, outside) {
             return gammas;
         }
     }
@@ -402,23 +416,53 @@ impl Extreme {
 /// first arcs into the last. The comparisons are written as that sweep writes them. An arc
 /// reaching a turn back, (s − 4, e − 4), would make [lo, hi] a full circle, which the
 /// surrounded test catches through e ≤ hi.
-fn conflict_gammas(cones: &[FastArc], seed_lo: Extreme, seed_hi: Extreme) -> Option<Gammas> {
+fn conflict_gammas(
+    cones: &[FastArc],
+    seed_lo: Extreme,
+    seed_hi: Extreme,
+    outside: &mut Vec<u32>,
+) -> Option<Gammas> {
     let (mut lo, mut hi) = (seed_lo, seed_hi);
-    for _ in 0..MAX_PASSES {
+    // Absorbs arc i if it touches [lo, hi]; arcs once absorbed stay inside (the arc only
+    // grows), so later passes scan only the arcs left `outside`, in input order.
+    let absorb = |lo: &mut Extreme, hi: &mut Extreme, i: usize| {
+        let a = &cones[i];
+        let touches = lo.value <= a.end + MERGE_TOLERANCE;
+        let touches_wrapped = a.start + 4.0 <= hi.value + MERGE_TOLERANCE;
+        lo.take_lower(a.start, i, touches);
+        hi.take_higher(a.end, i, touches);
+        hi.take_higher(a.end + 4.0, i, touches_wrapped);
+        touches | touches_wrapped
+    };
+    outside.clear();
+    for pass in 0..MAX_PASSES {
         let (lo_before, hi_before) = (lo.value, hi.value);
         // The arcs left outside: the gap beyond the left exit ends at the smallest start,
         // the gap beyond the right exit at the largest end.
         let mut beyond_left = Extreme::lowest_start();
         let mut beyond_right = Extreme::highest_end();
-        for (i, a) in cones.iter().enumerate() {
-            let touches = lo.value <= a.end + MERGE_TOLERANCE;
-            let touches_wrapped = a.start + 4.0 <= hi.value + MERGE_TOLERANCE;
-            lo.take_lower(a.start, i, touches);
-            hi.take_higher(a.end, i, touches);
-            hi.take_higher(a.end + 4.0, i, touches_wrapped);
-            let outside = !(touches | touches_wrapped);
-            beyond_left.take_lower(a.start, i, outside);
-            beyond_right.take_higher(a.end, i, outside);
+        let mut note = |i: usize| {
+            beyond_left.take_lower(cones[i].start, i, true);
+            beyond_right.take_higher(cones[i].end, i, true);
+        };
+        if pass == 0 {
+            for i in 0..cones.len() {
+                if !absorb(&mut lo, &mut hi, i) {
+                    outside.push(i as u32);
+                    note(i);
+                }
+            }
+        } else {
+            let mut kept = 0;
+            for k in 0..outside.len() {
+                let i = outside[k] as usize;
+                if !absorb(&mut lo, &mut hi, i) {
+                    outside[kept] = i as u32;
+                    kept += 1;
+                    note(i);
+                }
+            }
+            outside.truncate(kept);
         }
         let (start, end) = (&cones[lo.index], &cones[hi.index]);
         if hi.value - lo.value >= 4.0 - MERGE_TOLERANCE {
@@ -636,7 +680,7 @@ mod tests {
         #[test]
         fn sort_free_gammas_equal_the_sorted_union(cones in arcs()) {
             let (mut keys, mut united) = (Vec::new(), Vec::new());
-            let fast = fast_gammas(&cones, &mut keys, &mut united);
+            let fast = fast_gammas(&cones, &mut keys, &mut united, &mut Vec::new());
             unite(&cones, &mut keys, &mut united);
             let sorted = gammas_of_united(&united);
             prop_assert_eq!(fast.situation, sorted.situation, "{:?}\n{:?}", fast, sorted);
