@@ -54,13 +54,12 @@ impl Orca {
         sensed: &[Neighbour],
         dt: f64,
     ) -> Vec2 {
-        let left = Vec2::from_angle(own.heading + core::f64::consts::FRAC_PI_2);
         agents.clear();
         let mut own_radius = f32::INFINITY;
         for s in sensed {
             let mut rel = s.position - own.position;
             if rel.length_squared() == 0.0 {
-                rel = left * 1e-3;
+                rel = Vec2::from_angle(own.heading + core::f64::consts::FRAC_PI_2) * 1e-3;
             }
             let v = s.velocity;
             // Pair separation d_sep = r_i + r_j; split evenly so r_i + r_j matches.
