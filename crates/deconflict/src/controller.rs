@@ -105,7 +105,7 @@ impl Controller {
     /// negative speed; nothing is computed from bad data.
     ///
     /// # Runtime
-    /// O(k log k) in the number k of sensed vehicles.
+    /// O(k) in the number k of sensed vehicles in the common case, O(k log k) at worst.
     pub fn decide(
         &mut self,
         own: &VehicleState,
@@ -147,8 +147,9 @@ impl Controller {
     /// [`Controller::decide_with`] on the same vehicles.
     ///
     /// # Runtime
-    /// O(k log k); no trigonometry per pair when speeds are equal and no pair is inside
-    /// d_sep, two `atan2` per call.
+    /// O(k) for k neighbours in the common case, O(k log k) at worst (see the union's
+    /// fallback); no trigonometry per pair when speeds are equal and no pair is inside
+    /// d_sep, two or three `atan2` per call.
     pub fn decide_neighbours(
         &mut self,
         own: &VehicleState,
@@ -158,16 +159,55 @@ impl Controller {
         self.begin(own)?;
         self.reserve(neighbours.len());
         let own_dir = Vec2::from_angle(own.heading);
+        let separation_violations = self.push_all(own, own_dir, neighbours, 0)?;
+        self.finish(u_desired, separation_violations)
+    }
+
+    /// One control step against a shared list of vehicles that includes the own one, at
+    /// `own_index`, which is skipped: all-to-all sensing from one list per step (a
+    /// broadcast), instead of a copy of it per vehicle. The same decision as
+    /// [`Controller::decide_neighbours`] on the list without the own entry; indices in the
+    /// diagnostics are positions in `all`. An `own_index` past the end skips nothing.
+    ///
+    /// # Runtime
+    /// As [`Controller::decide_neighbours`], with k = `all.len() − 1`.
+    pub fn decide_neighbours_except(
+        &mut self,
+        own: &VehicleState,
+        u_desired: f64,
+        all: &[Neighbour],
+        own_index: usize,
+    ) -> Result<Decision, Error> {
+        self.begin(own)?;
+        self.reserve(all.len());
+        let own_dir = Vec2::from_angle(own.heading);
+        let split = own_index.min(all.len());
+        let before = self.push_all(own, own_dir, &all[..split], 0)?;
+        let after = match all.get(split + 1..) {
+            Some(rest) => self.push_all(own, own_dir, rest, split + 1)?,
+            None => 0,
+        };
+        self.finish(u_desired, before + after)
+    }
+
+    /// Pushes the cones of `neighbours`, the first of which has index `first_index` in the
+    /// caller's list; returns how many are closer than their d_sep.
+    #[inline]
+    fn push_all(
+        &mut self,
+        own: &VehicleState,
+        own_dir: Vec2,
+        neighbours: &[Neighbour],
+        first_index: usize,
+    ) -> Result<usize, Error> {
         let mut separation_violations = 0;
-        for (index, n) in neighbours.iter().enumerate() {
+        for (k, n) in neighbours.iter().enumerate() {
+            let index = first_index + k;
             // One cheap test for the common case (a NaN or ∞ anywhere makes the sum NaN);
             // the named error only on the slow path.
-            let sum = n.position.x
-                + n.position.y
-                + n.velocity.x
-                + n.velocity.y
-                + n.heading
-                + n.speed
+            let sum = (n.position.x + n.position.y)
+                + (n.velocity.x + n.velocity.y)
+                + (n.heading + n.speed)
                 + n.d_sep;
             let plausible = (sum * 0.0 == 0.0) & (n.speed >= 0.0) & (n.d_sep > 0.0);
             if !plausible {
@@ -176,7 +216,7 @@ impl Controller {
             separation_violations +=
                 usize::from(push_cone(own, own_dir, n, index, &mut self.cones));
         }
-        self.finish(u_desired, separation_violations)
+        Ok(separation_violations)
     }
 
     /// Room for the most arcs k neighbours can give (4 each, see `Cone`), so that buffer

@@ -74,6 +74,44 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(config(512, SEED_HOT_PATH ^ 1))]
+
+    /// A shared list with the own vehicle at `own_index` gives the decision of the list
+    /// without it; diagnostics name positions in the shared list.
+    #[test]
+    fn shared_list_skips_the_own_entry(
+        heading in -10.0..10.0f64,
+        others in prop::collection::vec(neighbour(), 0..14),
+        slot in 0usize..20,
+    ) {
+        let own = VehicleState::new(0.0, 0.0, heading, 1.0).unwrap();
+        let neighbours: Vec<Neighbour> = others
+            .iter()
+            .map(|&(r, b, h, v)| {
+                Neighbour::from_state(&VehicleState::new(r * b.cos(), r * b.sin(), h, v).unwrap(), 2.0)
+            })
+            .collect();
+        let own_index = slot.min(neighbours.len());
+        let mut all = neighbours.clone();
+        all.insert(own_index, Neighbour::from_state(&own, 2.0));
+        let mut controller = Controller::new(Params::default()).unwrap();
+        let alone = controller.decide_neighbours(&own, 0.2, &neighbours).unwrap();
+        let shared = controller.decide_neighbours_except(&own, 0.2, &all, own_index).unwrap();
+        let shift = |s: Option<usize>| s.map(|i| if i >= own_index { i + 1 } else { i });
+        prop_assert_eq!(shared.u.to_bits(), alone.u.to_bits());
+        prop_assert_eq!(shared.gammas.situation, alone.gammas.situation);
+        prop_assert_eq!(shared.gammas.gamma_plus.to_bits(), alone.gammas.gamma_plus.to_bits());
+        prop_assert_eq!(shared.gammas.gamma_minus.to_bits(), alone.gammas.gamma_minus.to_bits());
+        prop_assert_eq!(shared.gammas.plus_source, shift(alone.gammas.plus_source));
+        prop_assert_eq!(shared.gammas.minus_source, shift(alone.gammas.minus_source));
+        prop_assert_eq!(shared.separation_violations, alone.separation_violations);
+        // Past the end: nothing skipped.
+        let past = controller.decide_neighbours_except(&own, 0.2, &neighbours, usize::MAX).unwrap();
+        prop_assert_eq!(past, alone);
+    }
+}
+
 /// The controller can move to and be shared between threads (embedding contract).
 #[test]
 fn controller_is_send_and_sync() {
