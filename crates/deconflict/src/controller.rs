@@ -8,7 +8,7 @@
 
 use crate::cone::heading_cone;
 use crate::error::{check, Error};
-use crate::fast::{fast_gammas, push_cone, tagged, unite, FastArc, Neighbour};
+use crate::fast::{fast_gammas, push_cone, tagged, unite, Cones, FastArc, Neighbour};
 use crate::geometry::Vec2;
 use crate::law::{control_function_piece, Piece};
 use crate::params::Params;
@@ -74,7 +74,7 @@ pub struct Sensed {
 pub struct Controller {
     params: Params,
     own_heading: f64,
-    cones: Vec<FastArc>,
+    cones: Cones,
     united: Vec<FastArc>,
     keys: Vec<u128>,
     outside: Vec<u32>,
@@ -87,7 +87,7 @@ impl Controller {
         Ok(Controller {
             params,
             own_heading: 0.0,
-            cones: Vec::new(),
+            cones: Cones::default(),
             united: Vec::new(),
             keys: Vec::new(),
             outside: Vec::new(),
@@ -223,7 +223,9 @@ impl Controller {
     /// sizes depend only on the largest k seen, not on the geometry of each call.
     fn reserve(&mut self, k: usize) {
         let arcs = 4 * k;
-        self.cones.reserve(arcs.saturating_sub(self.cones.len()));
+        self.cones
+            .arcs
+            .reserve(arcs.saturating_sub(self.cones.arcs.len()));
         self.united.reserve(arcs.saturating_sub(self.united.len()));
         self.keys.reserve(arcs.saturating_sub(self.keys.len()));
         self.outside
@@ -282,7 +284,7 @@ impl Controller {
     /// The cones of the last call, one entry per arc, tagged with the sensed vehicle, in
     /// absolute headings (computed on demand from the hot path's edge vectors).
     pub fn cones(&self) -> impl Iterator<Item = TaggedArc> + '_ {
-        self.cones.iter().map(|a| tagged(a, self.own_heading))
+        self.cones.arcs.iter().map(|a| tagged(a, self.own_heading))
     }
 
     /// The united cones of the last call, as radian offsets from the own heading then, in
@@ -292,7 +294,7 @@ impl Controller {
     /// `fast_gammas`), so the union is a diagnostic that costs only when asked for.
     pub fn united(&self) -> Vec<UnitedArc> {
         let (mut keys, mut arcs) = (Vec::new(), Vec::new());
-        unite(&self.cones, &mut keys, &mut arcs);
+        unite(&self.cones.arcs, &mut keys, &mut arcs);
         arcs.iter().map(|a| a.united()).collect()
     }
 }

@@ -192,6 +192,56 @@ impl FastArc {
     }
 }
 
+/// The arcs of one control call, with what the γ± scan needs of them kept up to date as
+/// they are pushed: the smallest start, the largest end, the extremes among the arcs that
+/// contain the own heading, and whether any arc is (nearly) a full circle. Keeping these
+/// on the way in saves the union a scan over all arcs.
+#[derive(Clone, Debug)]
+pub(crate) struct Cones {
+    pub arcs: Vec<FastArc>,
+    first: Extreme,
+    last: Extreme,
+    inner_lo: Extreme,
+    inner_hi: Extreme,
+    near_full: bool,
+}
+
+impl Default for Cones {
+    fn default() -> Self {
+        Cones {
+            arcs: Vec::new(),
+            first: Extreme::lowest_start(),
+            last: Extreme::highest_end(),
+            inner_lo: Extreme::lowest_start(),
+            inner_hi: Extreme::highest_end(),
+            near_full: false,
+        }
+    }
+}
+
+impl Cones {
+    pub fn clear(&mut self) {
+        self.arcs.clear();
+        self.first = Extreme::lowest_start();
+        self.last = Extreme::highest_end();
+        self.inner_lo = Extreme::lowest_start();
+        self.inner_hi = Extreme::highest_end();
+        self.near_full = false;
+    }
+
+    #[inline(always)]
+    pub fn push(&mut self, a: FastArc) {
+        let i = self.arcs.len();
+        self.near_full |= a.end - a.start >= 4.0 - MERGE_TOLERANCE;
+        self.first.take_lower(a.start, i, true);
+        self.last.take_higher(a.end, i, true);
+        let contains = a.end > 4.0;
+        self.inner_lo.take_lower(a.start, i, contains);
+        self.inner_hi.take_higher(a.end, i, contains);
+        self.arcs.push(a);
+    }
+}
+
 /// Pushes the cone arcs of `other` seen from `own` (unit heading vector `own_dir`).
 ///
 /// Equal speeds outside d_sep take the trigonometry-free path; every other case (unequal
@@ -203,7 +253,7 @@ pub(crate) fn push_cone(
     own_dir: Vec2,
     other: &Neighbour,
     index: usize,
-    arcs: &mut Vec<FastArc>,
+    arcs: &mut Cones,
 ) -> bool {
     let r = other.position - own.position;
     let d = other.d_sep;
@@ -269,7 +319,7 @@ fn push_reference_cone(
     own: &VehicleState,
     other: &Neighbour,
     index: usize,
-    arcs: &mut Vec<FastArc>,
+    arcs: &mut Cones,
 ) -> bool {
     let d = other.d_sep;
     let cone = heading_cone(own, &other.state(), d);
@@ -318,13 +368,14 @@ const MAX_PASSES: usize = 8;
 /// (nearly) full-circle arc, a gap at the heading narrower than the merge tolerance, or a
 /// chain of arcs that does not close within [`MAX_PASSES`] passes. `outside` is scratch.
 pub(crate) fn fast_gammas(
-    cones: &[FastArc],
+    cones: &Cones,
     keys: &mut Vec<u128>,
     arcs: &mut Vec<FastArc>,
     outside: &mut Vec<u32>,
 ) -> Gammas {
     arcs.clear();
-    if cones.is_empty() {
+    let all = &cones.arcs[..];
+    if all.is_empty() {
         return Gammas {
             gamma_plus: PI,
             gamma_minus: PI,
@@ -333,23 +384,11 @@ pub(crate) fn fast_gammas(
             minus_source: None,
         };
     }
-    let mut first = Extreme::lowest_start();
-    let mut last = Extreme::highest_end();
-    let mut inner = (Extreme::lowest_start(), Extreme::highest_end());
-    let mut near_full = false;
-    for (i, a) in cones.iter().enumerate() {
-        near_full |= a.end - a.start >= 4.0 - MERGE_TOLERANCE;
-        first.take_lower(a.start, i, true);
-        last.take_higher(a.end, i, true);
-        let contains = a.end > 4.0;
-        inner.0.take_lower(a.start, i, contains);
-        inner.1.take_higher(a.end, i, contains);
-    }
-    if !near_full {
-        if inner.1.value <= 4.0 {
+    if !cones.near_full {
+        if cones.inner_hi.value <= 4.0 {
             // Free, unless the gap around the heading is narrower than the merge tolerance.
-            if first.value + 4.0 > last.value + MERGE_TOLERANCE {
-                let (first, last) = (&cones[first.index], &cones[last.index]);
+            if cones.first.value + 4.0 > cones.last.value + MERGE_TOLERANCE {
+                let (first, last) = (&all[cones.first.index], &all[cones.last.index]);
                 return Gammas {
                     gamma_plus: cw(last.hi),
                     gamma_minus: ccw(first.lo),
@@ -358,17 +397,17 @@ pub(crate) fn fast_gammas(
                     minus_source: Some(first.start_source),
                 };
             }
-        } else if let Some(gammas) = conflict_gammas(cones, inner.0, inner.1, outside) {
+        } else if let Some(gammas) = conflict_gammas(all, cones.inner_lo, cones.inner_hi, outside) {
             return gammas;
         }
     }
-    unite(cones, keys, arcs);
+    unite(all, keys, arcs);
     gammas_of_united(arcs)
 }
 
 /// A running minimum or maximum over arcs and the arc that holds it (first in input order
 /// among equals).
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug)]
 struct Extreme {
     value: f64,
     index: usize,
@@ -680,7 +719,11 @@ mod tests {
         #[test]
         fn sort_free_gammas_equal_the_sorted_union(cones in arcs()) {
             let (mut keys, mut united) = (Vec::new(), Vec::new());
-            let fast = fast_gammas(&cones, &mut keys, &mut united, &mut Vec::new());
+            let mut set = Cones::default();
+            for &a in &cones {
+                set.push(a);
+            }
+            let fast = fast_gammas(&set, &mut keys, &mut united, &mut Vec::new());
             unite(&cones, &mut keys, &mut united);
             let sorted = gammas_of_united(&united);
             prop_assert_eq!(fast.situation, sorted.situation, "{:?}\n{:?}", fast, sorted);
