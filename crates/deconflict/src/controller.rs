@@ -156,11 +156,8 @@ impl Controller {
         u_desired: f64,
         neighbours: &[Neighbour],
     ) -> Result<Decision, Error> {
-        self.begin(own)?;
-        self.reserve(neighbours.len());
-        let own_dir = Vec2::from_angle(own.heading);
-        let separation_violations = self.push_all(own, own_dir, neighbours, 0)?;
-        self.finish(u_desired, separation_violations)
+        let own_direction = Vec2::from_angle(own.heading);
+        self.decide_prepared(own, own_direction, u_desired, neighbours, None)
     }
 
     /// One control step against a shared list of vehicles that includes the own one, at
@@ -178,14 +175,35 @@ impl Controller {
         all: &[Neighbour],
         own_index: usize,
     ) -> Result<Decision, Error> {
+        let own_direction = Vec2::from_angle(own.heading);
+        self.decide_prepared(own, own_direction, u_desired, all, Some(own_index))
+    }
+
+    /// The lowest-level call, for simulators that already hold each vehicle's unit heading
+    /// vector: `own_direction` must be e(ψ_i) = `Vec2::from_angle(own.heading)` (the call
+    /// then saves its one `sin_cos`); `skip` is the own entry's index in a shared list, as
+    /// in [`Controller::decide_neighbours_except`], or `None`. With those, the same bits as
+    /// [`Controller::decide_neighbours`] / [`Controller::decide_neighbours_except`].
+    ///
+    /// A direction that is not finite is an error (field `own_direction`); one that is
+    /// finite but not e(ψ_i) gives the decision for a vehicle heading that way.
+    pub fn decide_prepared(
+        &mut self,
+        own: &VehicleState,
+        own_direction: Vec2,
+        u_desired: f64,
+        neighbours: &[Neighbour],
+        skip: Option<usize>,
+    ) -> Result<Decision, Error> {
         self.begin(own)?;
-        self.reserve(all.len());
-        let own_dir = Vec2::from_angle(own.heading);
-        let split = own_index.min(all.len());
-        let before = self.push_all(own, own_dir, &all[..split], 0)?;
-        let after = match all.get(split + 1..) {
-            Some(rest) => self.push_all(own, own_dir, rest, split + 1)?,
-            None => 0,
+        check("own_direction.x", own_direction.x, |_| true, "finite")?;
+        check("own_direction.y", own_direction.y, |_| true, "finite")?;
+        self.reserve(neighbours.len());
+        let split = skip.unwrap_or(usize::MAX).min(neighbours.len());
+        let before = self.push_all(own, own_direction, &neighbours[..split], 0)?;
+        let after = match (skip, neighbours.get(split + 1..)) {
+            (Some(_), Some(rest)) => self.push_all(own, own_direction, rest, split + 1)?,
+            _ => 0,
         };
         self.finish(u_desired, before + after)
     }

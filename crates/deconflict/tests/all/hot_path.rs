@@ -3,7 +3,7 @@
 //! the hard cases: neighbours just outside d_sep (near-full cones), unequal speeds, and the
 //! equal-speed edge at ψ_j.
 
-use deconflict::{gammas_of, Controller, Neighbour, Params, Sensed, VehicleState};
+use deconflict::{gammas_of, Controller, Neighbour, Params, Sensed, Vec2, VehicleState};
 use proptest::prelude::*;
 
 use crate::support::config;
@@ -106,10 +106,25 @@ proptest! {
         prop_assert_eq!(shared.gammas.plus_source, shift(alone.gammas.plus_source));
         prop_assert_eq!(shared.gammas.minus_source, shift(alone.gammas.minus_source));
         prop_assert_eq!(shared.separation_violations, alone.separation_violations);
+        let prepared = controller
+            .decide_prepared(&own, Vec2::from_angle(heading), 0.2, &all, Some(own_index))
+            .unwrap();
+        prop_assert_eq!(prepared, shared);
         // Past the end: nothing skipped.
         let past = controller.decide_neighbours_except(&own, 0.2, &neighbours, usize::MAX).unwrap();
         prop_assert_eq!(past, alone);
     }
+}
+
+/// A precomputed own direction that is not finite is refused, naming the field.
+#[test]
+fn prepared_direction_must_be_finite() {
+    let own = VehicleState::new(0.0, 0.0, 0.3, 1.0).unwrap();
+    let mut controller = Controller::new(Params::default()).unwrap();
+    let err = controller
+        .decide_prepared(&own, Vec2::new(f64::NAN, 0.0), 0.0, &[], None)
+        .unwrap_err();
+    assert!(err.to_string().contains("own_direction.x"), "{err}");
 }
 
 /// The controller can move to and be shared between threads (embedding contract).
