@@ -517,9 +517,22 @@ fn conflict_gammas(
             continue;
         }
         let alone = beyond_left.value == f64::INFINITY;
-        let exit_left = ccw(end.hi);
-        let exit_right = cw(start.lo);
-        return Some(if exit_left <= exit_right + TIE_TOLERANCE {
+        // The nearer exit. A pseudo-angle grows at most as fast as the angle (dP/dθ ∈
+        // [1/2, 1]), so exits whose pseudo-angles differ by more than CLEAR_EXIT differ by
+        // more than TIE_TOLERANCE in radians: only near-ties need both in radians.
+        const CLEAR_EXIT: f64 = 1e-8;
+        let left_turn = hi.value - 4.0;
+        let right_turn = 4.0 - lo.value; // lo > 0 here: lo = 0 < 4 < hi is a full circle
+
+        let go_left = if left_turn + CLEAR_EXIT < right_turn {
+            true
+        } else if right_turn + CLEAR_EXIT < left_turn {
+            false
+        } else {
+            ccw(end.hi) <= cw(start.lo) + TIE_TOLERANCE
+        };
+        return Some(if go_left {
+            let exit_left = ccw(end.hi);
             // The gap beyond the left exit ends where the next arc starts (if the arc is
             // alone: where it starts itself, a turn on).
             let next = if alone {
@@ -535,6 +548,7 @@ fn conflict_gammas(
                 minus_source: Some(next.start_source),
             }
         } else {
+            let exit_right = cw(start.lo);
             let previous = if alone {
                 end
             } else {
