@@ -7,7 +7,7 @@ use deconflict_plot::{
     draw_bands, draw_controls, draw_trajectories, BandsFigure, ControlsFigure, Track,
     TrajectoryFigure,
 };
-use deconflict_sim::{Recording, World};
+use deconflict_sim::{DesiredController, Recording, World};
 
 use crate::output::OutDir;
 

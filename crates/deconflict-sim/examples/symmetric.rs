@@ -2,7 +2,7 @@
 //! vehicles on a circle of radius 8 heading for the centre, path following eq. (43).
 //! Asserts the paper's claims, so it fails loudly if the law regresses.
 use deconflict::{Params, VehicleState};
-use deconflict_sim::{PathFollowing, Settings, Vehicle, World};
+use deconflict_sim::{Desired, PathFollowing, Settings, Vehicle, World};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let vehicles = (0..6)
@@ -13,7 +13,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Ok(Vehicle {
                 id: k,
                 start,
-                desired: Box::new(PathFollowing::paper(&start)),
+                desired: Desired::from(PathFollowing::paper(&start)),
                 cooperative: true,
                 radius: 1.0,
             })

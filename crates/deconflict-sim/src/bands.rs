@@ -17,6 +17,7 @@ use std::borrow::Borrow;
 
 use deconflict::{wrap_to_tau, Controller, Params, Sensed, UnitedArc, VehicleState};
 
+use crate::desired::DesiredController;
 use crate::error::SimError;
 use crate::snapshot::SnapshotRow;
 use crate::world::World;

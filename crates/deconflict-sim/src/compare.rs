@@ -44,6 +44,7 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use crate::campaign::{Campaign, RunSpec};
+use crate::desired::DesiredController;
 use crate::error::SimError;
 use crate::world::World;
 

@@ -6,7 +6,9 @@ use deconflict::{wrap_to_pi, Vec2, VehicleState};
 ///
 /// `desired` must be a pure function of its inputs so that vehicles can be stepped in
 /// parallel; progress along a mission (e.g. the next waypoint) is updated in `advance`,
-/// which the simulator calls once per step, sequentially, after integration.
+/// which the simulator calls once per step for each vehicle, after integration (vehicles in
+/// parallel, each controller on its own vehicle only). A vehicle holds its controller as a
+/// [`Desired`]: the built-in controllers inline, yours through [`Desired::custom`].
 pub trait DesiredController: Send + Sync + core::fmt::Debug {
     /// u_d in rad/s for the vehicle in `own` at time `t`. Not yet saturated.
     fn desired(&self, own: &VehicleState, t: f64) -> f64;
@@ -182,6 +184,126 @@ impl DesiredController for ConstantTurn {
 
     fn path_segment(&self, _length: f64) -> Option<[(f64, f64); 2]> {
         None
+    }
+}
+
+/// A vehicle's desired controller: the built-in ones stored inline (so the world's spatial
+/// sort moves them with their vehicles and a step reads them without chasing a pointer), or
+/// any [`DesiredController`] of your own behind a box.
+///
+/// `Desired` itself implements [`DesiredController`], dispatching statically to the
+/// built-in arms. `From` converts each controller (and a box) into the matching arm:
+///
+/// ```
+/// use deconflict_sim::{ConstantTurn, Desired, DesiredController};
+/// use deconflict::VehicleState;
+///
+/// #[derive(Debug)]
+/// struct Weave;
+/// impl DesiredController for Weave {
+///     fn desired(&self, _own: &VehicleState, t: f64) -> f64 {
+///         (t * 0.5).sin()
+///     }
+/// }
+///
+/// let own = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
+/// let inline = Desired::from(ConstantTurn { rate: 0.1 });
+/// let custom = Desired::custom(Weave);
+/// assert_eq!(inline.desired(&own, 0.0), 0.1);
+/// assert_eq!(custom.desired(&own, 0.0), 0.0);
+/// ```
+#[derive(Debug)]
+pub enum Desired {
+    /// Path following, eq. (43).
+    Path(PathFollowing),
+    /// A constant turn rate.
+    Constant(ConstantTurn),
+    /// Waypoints, boxed: the list and the completion record are larger than every other
+    /// arm together, and would grow every vehicle.
+    Waypoints(Box<Waypoints>),
+    /// Any other controller.
+    Custom(Box<dyn DesiredController>),
+}
+
+impl Desired {
+    /// Boxes a controller of your own.
+    pub fn custom(controller: impl DesiredController + 'static) -> Self {
+        Desired::Custom(Box::new(controller))
+    }
+
+    /// Whether `cross_track` can ever return `Some` (path following, or a custom controller,
+    /// which might), so that runs without paths keep no cross-track accumulators.
+    pub(crate) fn may_have_path(&self) -> bool {
+        matches!(self, Desired::Path(_) | Desired::Custom(_))
+    }
+}
+
+impl From<PathFollowing> for Desired {
+    fn from(c: PathFollowing) -> Self {
+        Desired::Path(c)
+    }
+}
+
+impl From<ConstantTurn> for Desired {
+    fn from(c: ConstantTurn) -> Self {
+        Desired::Constant(c)
+    }
+}
+
+impl From<Waypoints> for Desired {
+    fn from(c: Waypoints) -> Self {
+        Desired::Waypoints(Box::new(c))
+    }
+}
+
+impl From<Box<dyn DesiredController>> for Desired {
+    fn from(c: Box<dyn DesiredController>) -> Self {
+        Desired::Custom(c)
+    }
+}
+
+/// Calls `$call` on the controller in any arm (static dispatch for the built-in ones).
+macro_rules! each_arm {
+    ($self:expr, $c:ident => $call:expr) => {
+        match $self {
+            Desired::Path($c) => $call,
+            Desired::Constant($c) => $call,
+            Desired::Waypoints($c) => $call,
+            Desired::Custom($c) => $call,
+        }
+    };
+}
+
+impl DesiredController for Desired {
+    #[inline]
+    fn desired(&self, own: &VehicleState, t: f64) -> f64 {
+        each_arm!(self, c => c.desired(own, t))
+    }
+
+    #[inline]
+    fn advance(&mut self, own: &VehicleState, t: f64) {
+        each_arm!(self, c => c.advance(own, t))
+    }
+
+    #[inline]
+    fn cross_track(&self, own: &VehicleState) -> Option<f64> {
+        each_arm!(self, c => c.cross_track(own))
+    }
+
+    fn progress(&self, start: &VehicleState, now: &VehicleState) -> Option<f64> {
+        each_arm!(self, c => c.progress(start, now))
+    }
+
+    fn completed_at(&self) -> Option<f64> {
+        each_arm!(self, c => c.completed_at())
+    }
+
+    fn completion_state(&self) -> Option<VehicleState> {
+        each_arm!(self, c => c.completion_state())
+    }
+
+    fn path_segment(&self, length: f64) -> Option<[(f64, f64); 2]> {
+        each_arm!(self, c => c.path_segment(length))
     }
 }
 

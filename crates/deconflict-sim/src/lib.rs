@@ -41,7 +41,7 @@ pub use compare::{
     Shard, TimingRow, CAMPAIGN_FILE, RESULTS_FILE, SHARD_FILE, STALL_PROGRESS, STALL_WINDOW,
     SUMMARY_FILE, TIMINGS_FILE, TIMINGS_SUMMARY_FILE,
 };
-pub use desired::{bearing, ConstantTurn, DesiredController, PathFollowing, Waypoints};
+pub use desired::{bearing, ConstantTurn, Desired, DesiredController, PathFollowing, Waypoints};
 pub use error::SimError;
 pub use heading_bands::HeadingBands;
 pub use integrate::advance;

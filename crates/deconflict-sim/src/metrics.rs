@@ -5,12 +5,11 @@
 //! Pair quantities (separation, collisions, conflicts) cover the pairs that sense each other:
 //! all pairs in all-to-all mode; pairs within the sensing range otherwise.
 
-use std::collections::BTreeSet;
-
 use deconflict::VehicleState;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::desired::DesiredController;
 use crate::world::{Vehicle, VehicleStep};
 
 /// Which instant is being observed.
@@ -79,7 +78,7 @@ const CHUNK: usize = 512;
 
 /// One work item's share of the pair scan.
 #[derive(Clone, Copy, Debug, Default)]
-struct Scan {
+pub(crate) struct Scan {
     best: Option<(f64, usize, u32)>,
     conflict: bool,
     collision: bool,
@@ -99,34 +98,47 @@ impl Scan {
     }
 }
 
+/// One vehicle's running sums. Times in conflict and on the desired control are sums of
+/// Δt over some of the flown steps, so they are kept as step counts and summed at the end
+/// ([`DtSums`]): the same additions in the same order, so the same bits, in 4 bytes.
 #[derive(Clone, Debug, Default)]
-struct Accumulator {
-    conflict: f64,
-    desired: f64,
+pub(crate) struct Accumulator {
     effort: f64,
     deviation: f64,
+    flown: f64,
+    conflict_steps: u32,
+    desired_steps: u32,
     sign_changes: u32,
     last_sign: i8,
-    flown: f64,
-    cross_sum: f64,
-    cross_max: f64,
-    cross_samples: u32,
+}
+
+/// Cross-track sums of one vehicle, kept only in runs where some controller has a path.
+#[derive(Clone, Debug, Default)]
+struct CrossTrack {
+    sum: f64,
+    max: f64,
+    samples: u32,
+}
+
+impl CrossTrack {
+    fn add(&mut self, d: Option<f64>) {
+        if let Some(d) = d {
+            self.sum += d.abs();
+            self.max = self.max.max(d.abs());
+            self.samples += 1;
+        }
+    }
 }
 
 impl Accumulator {
-    /// One instant of one vehicle.
+    /// One flown instant of one vehicle.
     fn add(&mut self, at: PairObservation, s: &VehicleStep, state: &VehicleState) {
-        if let Some(d) = s.cross_track {
-            self.cross_sum += d.abs();
-            self.cross_max = self.cross_max.max(d.abs());
-            self.cross_samples += 1;
-        }
-        if at.last {
-            return;
-        }
         let c = &s.command;
-        self.conflict += if s.conflicted { at.dt } else { 0.0 };
-        self.desired += if c.follows_desired { at.dt } else { 0.0 };
+        // Counts saturate after 4.29e9 flown steps (over a year at Δt = 0.01 s).
+        self.conflict_steps = self.conflict_steps.saturating_add(u32::from(s.conflicted));
+        self.desired_steps = self
+            .desired_steps
+            .saturating_add(u32::from(c.follows_desired));
         self.effort += c.u * c.u * at.dt;
         self.deviation += (c.u - c.u_desired).abs() * at.dt;
         self.flown += state.speed * at.dt;
@@ -146,12 +158,68 @@ impl Accumulator {
     }
 }
 
+/// One work item's share of an instant: its scan, and (for flown instants) its vehicles'
+/// accumulators. Vehicles `first..` are `steps`, `states` and `accumulators`.
+pub(crate) fn observe_item(
+    at: PairObservation,
+    first: usize,
+    steps: &[VehicleStep],
+    states: &[VehicleState],
+    accumulators: &mut [Accumulator],
+) -> Scan {
+    if !at.last {
+        for ((acc, s), state) in accumulators.iter_mut().zip(steps).zip(states) {
+            acc.add(at, s, state);
+        }
+    }
+    Scan::of(first, steps)
+}
+
+/// Sums of k copies of Δt, added one at a time from 0 (as a running sum over k flown
+/// steps adds them), for the step counts a run needs: sorted, found by binary search.
+///
+/// # Runtime
+/// O(m log m + K) for m counts up to K.
+struct DtSums {
+    sums: Vec<(u32, f64)>,
+}
+
+impl DtSums {
+    fn new(dt: f64, counts: impl Iterator<Item = u32>) -> Self {
+        let mut counts: Vec<u32> = counts.collect();
+        counts.sort_unstable();
+        counts.dedup();
+        let (mut k, mut sum) = (0u32, 0.0);
+        let sums = counts
+            .into_iter()
+            .map(|c| {
+                while k < c {
+                    sum += dt;
+                    k += 1;
+                }
+                (c, sum)
+            })
+            .collect();
+        DtSums { sums }
+    }
+
+    fn of(&self, count: u32) -> f64 {
+        self.sums
+            .binary_search_by_key(&count, |&(c, _)| c)
+            .map_or(0.0, |k| self.sums[k].1)
+    }
+}
+
 /// All metrics of a run.
 #[derive(Clone, Debug, Default)]
 pub struct Metrics {
     min_separation: Option<MinSeparation>,
     collisions: Collisions,
-    pair_set: BTreeSet<(u32, u32)>,
+    /// Every pair at its entries into collision (a pair entering twice is listed twice
+    /// until the list is compacted), sorted and deduplicated at the end.
+    entered: Vec<(u32, u32)>,
+    /// Length of `entered` after its last compaction.
+    compacted: usize,
     /// Pairs inside their separation at the last instant, sorted (a sorted Vec rather than
     /// a set: dense starts can have 10⁵ colliding pairs, rebuilt every step).
     colliding_now: Vec<(u32, u32)>,
@@ -159,41 +227,47 @@ pub struct Metrics {
     first_conflict_free_time: Option<f64>,
     relapses: usize,
     flown_time: f64,
+    /// Δt of the flown instants (the same at every one).
+    dt: f64,
     per_vehicle: Vec<Accumulator>,
+    /// Empty unless some vehicle's controller may report a cross-track error.
+    cross_track: Vec<CrossTrack>,
     scans: Vec<Scan>,
     results: Vec<VehicleMetrics>,
 }
 
 impl Metrics {
-    pub(crate) fn new(n: usize) -> Self {
+    pub(crate) fn new(vehicles: &[Vehicle]) -> Self {
+        let n = vehicles.len();
+        let paths = vehicles.iter().any(|v| v.desired.may_have_path());
         Metrics {
             per_vehicle: vec![Accumulator::default(); n],
+            cross_track: if paths {
+                vec![CrossTrack::default(); n]
+            } else {
+                Vec::new()
+            },
             ..Metrics::default()
         }
     }
 
-    pub(crate) fn observe(
-        &mut self,
-        at: PairObservation,
-        states: &[VehicleState],
-        steps: &[VehicleStep],
-        collision_partners: impl Fn(usize, &mut dyn FnMut(usize)),
-    ) {
-        // Closest pair: the first vehicle (lowest index) with the smallest distance. Each work
-        // item scans its slice, and the items are combined in order, so the answer does not
-        // depend on the number of threads.
-        let items = steps.len().div_ceil(CHUNK).max(1);
+    /// The per-vehicle accumulators and the scan slots of `items` work items, for the
+    /// world's parallel pass ([`observe_item`] on each item).
+    pub(crate) fn item_buffers(&mut self, items: usize) -> (&mut [Accumulator], &mut [Scan]) {
         self.scans.clear();
         self.scans.resize(items, Scan::default());
-        if items == 1 {
-            self.scans[0] = Scan::of(0, steps);
-        } else {
-            steps
-                .par_chunks(CHUNK)
-                .zip(self.scans.par_iter_mut())
-                .enumerate()
-                .for_each(|(c, (chunk, scan))| *scan = Scan::of(c * CHUNK, chunk));
-        }
+        (&mut self.per_vehicle, &mut self.scans)
+    }
+
+    /// Combines the items' scans of this instant (in item order, so the answer does not
+    /// depend on the number of threads) with the pairs inside their separation, given in
+    /// increasing (i, j) order.
+    pub(crate) fn combine(
+        &mut self,
+        at: PairObservation,
+        colliding: impl Iterator<Item = (u32, u32)>,
+    ) {
+        // Closest pair: the first vehicle (lowest index) with the smallest distance.
         let mut best: Option<(f64, usize, u32)> = None;
         let mut any_conflict = false;
         let mut any_collision = false;
@@ -222,41 +296,49 @@ impl Metrics {
             self.relapses += 1;
         }
         self.colliding_next.clear();
-        if any_collision {
-            for (i, s) in steps.iter().enumerate() {
-                if s.collisions_above > 0 {
-                    let next = &mut self.colliding_next;
-                    collision_partners(i, &mut |j| {
-                        next.push((i as u32, j as u32));
-                    });
-                }
+        self.colliding_next.extend(colliding);
+        // Entries: pairs colliding now that were not at the last instant (both sorted).
+        let mut k = 0;
+        for &p in &self.colliding_next {
+            while k < self.colliding_now.len() && self.colliding_now[k] < p {
+                k += 1;
             }
-            self.colliding_next.sort_unstable();
-            for &p in &self.colliding_next {
-                if self.colliding_now.binary_search(&p).is_err() {
-                    self.collisions.events += 1;
-                    self.pair_set.insert(p);
-                }
+            if self.colliding_now.get(k) != Some(&p) {
+                self.collisions.events += 1;
+                self.entered.push(p);
             }
+        }
+        if self.entered.len() >= 2 * self.compacted + 1024 {
+            self.entered.sort_unstable();
+            self.entered.dedup();
+            self.compacted = self.entered.len();
         }
         core::mem::swap(&mut self.colliding_now, &mut self.colliding_next);
-        let update =
-            |(accs, (steps, states)): (&mut [Accumulator], (&[VehicleStep], &[VehicleState]))| {
-                for ((acc, s), state) in accs.iter_mut().zip(steps).zip(states) {
-                    acc.add(at, s, state);
-                }
-            };
-        if items == 1 {
-            update((&mut self.per_vehicle, (steps, states)));
-        } else {
-            self.per_vehicle
-                .par_chunks_mut(CHUNK)
-                .zip(steps.par_chunks(CHUNK).zip(states.par_chunks(CHUNK)))
-                .for_each(update);
-        }
         if !at.last {
             self.collisions.time_inside += self.colliding_now.len() as f64 * at.dt;
             self.flown_time += at.dt;
+            self.dt = at.dt;
+        }
+    }
+
+    /// Samples every vehicle's cross-track error (runs where some controller has a path).
+    pub(crate) fn observe_cross_track(&mut self, vehicles: &[Vehicle], states: &[VehicleState]) {
+        if self.cross_track.is_empty() {
+            return;
+        }
+        let cross =
+            |(acc, (vehicles, states)): (&mut [CrossTrack], (&[Vehicle], &[VehicleState]))| {
+                for ((a, v), s) in acc.iter_mut().zip(vehicles).zip(states) {
+                    a.add(v.desired.cross_track(s));
+                }
+            };
+        if vehicles.len() <= CHUNK {
+            cross((&mut self.cross_track, (vehicles, states)));
+        } else {
+            self.cross_track
+                .par_chunks_mut(CHUNK)
+                .zip(vehicles.par_chunks(CHUNK).zip(states.par_chunks(CHUNK)))
+                .for_each(cross);
         }
     }
 
@@ -266,16 +348,28 @@ impl Metrics {
         if let Some(m) = &mut self.min_separation {
             m.pair = [ids(m.pair[0]), ids(m.pair[1])];
         }
+        self.entered.sort_unstable();
+        self.entered.dedup();
+        self.compacted = self.entered.len();
         self.collisions.pairs = self
-            .pair_set
+            .entered
             .iter()
             .map(|&(a, b)| [ids(a), ids(b)])
             .collect();
+        let sums = DtSums::new(
+            self.dt,
+            self.per_vehicle
+                .iter()
+                .flat_map(|a| [a.conflict_steps, a.desired_steps]),
+        );
+        let no_path = CrossTrack::default();
         self.results = vehicles
             .iter()
             .zip(&self.per_vehicle)
             .zip(states)
-            .map(|((v, a), now)| {
+            .enumerate()
+            .map(|(i, ((v, a), now))| {
+                let x = self.cross_track.get(i).unwrap_or(&no_path);
                 // Efficiency up to the goal where there is one: flight after it is not detour.
                 // Speeds are constant, so the distance flown by time t_c is v·t_c.
                 let (end, flown) = match (v.desired.completion_state(), v.desired.completed_at()) {
@@ -285,8 +379,12 @@ impl Metrics {
                 let progress = v.desired.progress(&v.start, &end);
                 VehicleMetrics {
                     id: v.id,
-                    time_in_conflict: a.conflict,
-                    fraction_desired: if t > 0.0 { a.desired / t } else { 1.0 },
+                    time_in_conflict: sums.of(a.conflict_steps),
+                    fraction_desired: if t > 0.0 {
+                        sums.of(a.desired_steps) / t
+                    } else {
+                        1.0
+                    },
                     control_effort: a.effort,
                     deviation: a.deviation,
                     sign_changes_per_second: if t > 0.0 {
@@ -295,9 +393,8 @@ impl Metrics {
                         0.0
                     },
                     distance_flown: a.flown,
-                    mean_cross_track: (a.cross_samples > 0)
-                        .then(|| a.cross_sum / a.cross_samples as f64),
-                    max_cross_track: (a.cross_samples > 0).then_some(a.cross_max),
+                    mean_cross_track: (x.samples > 0).then(|| x.sum / x.samples as f64),
+                    max_cross_track: (x.samples > 0).then_some(x.max),
                     extra_path_length: progress.map(|p| flown - p),
                     time_to_goal: v.desired.completed_at(),
                 }

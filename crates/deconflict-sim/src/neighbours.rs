@@ -101,18 +101,30 @@ impl Grid {
     /// itself), cell by cell. Callers filter by distance.
     #[inline]
     pub fn for_each_candidate(&self, i: usize, mut visit: impl FnMut(usize)) {
-        let c = self.cell_of[i] as usize;
-        let (cx, cy) = (c % self.nx, c / self.nx);
-        for y in cy.saturating_sub(1)..=(cy + 1).min(self.ny - 1) {
-            let row = y * self.nx;
-            let x0 = row + cx.saturating_sub(1);
-            let x1 = row + (cx + 1).min(self.nx - 1);
-            // Cells x0..=x1 of one row are contiguous in `order`.
-            let (a, b) = (self.starts[x0] as usize, self.starts[x1 + 1] as usize);
-            for &j in &self.order[a..b] {
+        for run in self.candidate_runs(i) {
+            for &j in run {
                 visit(j as usize);
             }
         }
+    }
+
+    /// The points of [`Grid::for_each_candidate`] as up to three runs of indices, one per
+    /// row of up to three cells.
+    #[inline]
+    pub fn candidate_runs(&self, i: usize) -> impl Iterator<Item = &[u32]> + '_ {
+        let c = self.cell_of[i] as usize;
+        let (cx, cy) = (c % self.nx, c / self.nx);
+        let x0 = cx.saturating_sub(1);
+        let x1 = (cx + 1).min(self.nx - 1);
+        (cy.saturating_sub(1)..=(cy + 1).min(self.ny - 1)).map(move |y| {
+            // Cells x0..=x1 of one row are contiguous in `order`.
+            let row = y * self.nx;
+            let (a, b) = (
+                self.starts[row + x0] as usize,
+                self.starts[row + x1 + 1] as usize,
+            );
+            &self.order[a..b]
+        })
     }
 
     /// Point indices in cell order (row by row), increasing within a cell: a visiting order

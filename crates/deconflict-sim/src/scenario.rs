@@ -11,7 +11,7 @@ use core::f64::consts::{PI, TAU};
 use deconflict::{Params, Saturation, Vec2, VehicleState};
 use serde::Deserialize;
 
-use crate::desired::{bearing, ConstantTurn, DesiredController, PathFollowing, Waypoints};
+use crate::desired::{bearing, ConstantTurn, Desired, PathFollowing, Waypoints};
 use crate::error::SimError;
 use crate::policy::{Avoidance, Deconflict, NoAvoidance};
 use crate::rng::SplitMix64;
@@ -526,19 +526,15 @@ pub(crate) fn load_file<T>(
     })
 }
 
-fn build_desired(
-    spec: &DesiredSpec,
-    start: &VehicleState,
-    center: Vec2,
-) -> Box<dyn DesiredController> {
+fn build_desired(spec: &DesiredSpec, start: &VehicleState, center: Vec2) -> Desired {
     match spec {
-        DesiredSpec::Path { k1, k2 } => Box::new(PathFollowing {
+        DesiredSpec::Path { k1, k2 } => Desired::from(PathFollowing {
             origin: start.position,
             heading: start.heading,
             k1: k1.map_or(1.0, |v| v.0),
             k2: k2.map_or(5.0, |v| v.0),
         }),
-        DesiredSpec::Constant { rate } => Box::new(ConstantTurn {
+        DesiredSpec::Constant { rate } => Desired::from(ConstantTurn {
             rate: rate.map_or(0.0, |v| v.0),
         }),
         DesiredSpec::Goal {
@@ -552,7 +548,7 @@ fn build_desired(
                 (None, Some(true)) => center * 2.0 - start.position,
                 _ => start.position + Vec2::from_angle(start.heading) * 1e6,
             };
-            Box::new(Waypoints::new(
+            Desired::from(Waypoints::new(
                 vec![point],
                 radius.map_or(1.0, |v| v.0),
                 gain.map_or(1.0, |v| v.0),
@@ -562,7 +558,7 @@ fn build_desired(
             points,
             radius,
             gain,
-        } => Box::new(Waypoints::new(
+        } => Desired::from(Waypoints::new(
             points.iter().map(|[x, y]| Vec2::new(x.0, y.0)).collect(),
             radius.map_or(1.0, |v| v.0),
             gain.map_or(1.0, |v| v.0),

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use deconflict::VehicleState;
 
-use crate::desired::{ConstantTurn, DesiredController, PathFollowing};
+use crate::desired::{ConstantTurn, Desired, PathFollowing};
 use crate::error::SimError;
 use crate::world::Vehicle;
 
@@ -117,9 +117,9 @@ pub fn parse_snapshot(text: &str) -> Result<Vec<SnapshotRow>, String> {
 pub fn snapshot_vehicles(rows: &[SnapshotRow], d_sep: f64) -> Vec<Vehicle> {
     rows.iter()
         .map(|r| {
-            let desired: Box<dyn DesiredController> = match r.u_desired {
-                Some(rate) => Box::new(ConstantTurn { rate }),
-                None => Box::new(PathFollowing::paper(&r.state)),
+            let desired = match r.u_desired {
+                Some(rate) => Desired::from(ConstantTurn { rate }),
+                None => Desired::from(PathFollowing::paper(&r.state)),
             };
             Vehicle {
                 id: r.id,

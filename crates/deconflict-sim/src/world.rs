@@ -9,10 +9,12 @@
 use deconflict::{Neighbour, Params, Vec2, VehicleState};
 use rayon::prelude::*;
 
-use crate::desired::DesiredController;
+use std::sync::Mutex;
+
+use crate::desired::{Desired, DesiredController};
 use crate::error::SimError;
 use crate::integrate::advance;
-use crate::metrics::{Metrics, PairObservation};
+use crate::metrics::{observe_item, Accumulator, Metrics, PairObservation, Scan};
 use crate::neighbours::Grid;
 use crate::policy::{fly_desired, Avoidance, Command, Deconflict, Scratch};
 
@@ -23,8 +25,9 @@ pub struct Vehicle {
     pub id: u32,
     /// Initial state.
     pub start: VehicleState,
-    /// Its outer-loop controller.
-    pub desired: Box<dyn DesiredController>,
+    /// Its outer-loop controller: a built-in one inline, or yours boxed
+    /// ([`Desired::custom`]).
+    pub desired: Desired,
     /// `false`: ignores the others and flies its desired control (the paper's "at worst
     /// zero control input" vehicles, generalised to any u_d).
     pub cooperative: bool,
@@ -60,8 +63,6 @@ pub struct VehicleStep {
     pub collisions_above: u32,
     /// Number of vehicles sensed.
     pub sensed: u32,
-    /// Signed cross-track error from the desired path, if the desired controller has one.
-    pub cross_track: Option<f64>,
 }
 
 /// A running simulation.
@@ -77,9 +78,16 @@ pub struct World {
     total_steps: usize,
     metrics: Metrics,
     warnings: Vec<String>,
-    workers: Vec<Worker>,
-    /// Per-vehicle quantities of this step computed before the neighbour pass.
-    pre: Vec<Pre>,
+    /// Buffers for the work items running at once (one per thread, not per item), taken
+    /// and returned by each item.
+    workers: Mutex<Vec<Worker>>,
+    /// Each vehicle's velocity v e(ψ) at the current step, computed before the neighbour
+    /// pass (one `sin_cos` per vehicle, not per pair).
+    velocities: Vec<Vec2>,
+    /// The separation of every pair, when all radii are equal.
+    pair_d_sep: Option<f64>,
+    /// Colliding-pair runs of this step: (first vehicle, worker, start, end).
+    segments: Vec<(usize, usize, usize, usize)>,
 }
 
 /// With a sensing range and more than one work item, vehicles are stored in grid-cell order
@@ -116,31 +124,29 @@ fn spatial_order(mut vehicles: Vec<Vehicle>, range: Option<f64>) -> Vec<Vehicle>
     vehicles
 }
 
-/// What the neighbour pass needs of every vehicle, computed once per step in vehicle order.
-#[derive(Clone, Copy, Debug, Default)]
-struct Pre {
-    /// v e(ψ).
-    velocity: Vec2,
-    /// The desired controller's u_d (unsaturated).
-    u_desired: f64,
-}
-
 /// Relative speeds below this fraction of the two speeds count as zero in the metrics'
 /// conflict check. Two vehicles flying parallel at equal speed differ in velocity only by the
 /// rounding of sin/cos (e.g. headings ψ and ψ + 2π), ~1e-16: Definition 2 taken literally
 /// would call that a conflict with the closest approach some 10¹⁶ s ahead.
 pub const RELATIVE_SPEED_FLOOR: f64 = 1e-12;
 
-/// Vehicles per parallel work item. Each item keeps its own [`Worker`] across steps, so
-/// buffers stop growing after the first steps (no allocation per step in steady state).
+/// Vehicles per parallel work item. Each running item borrows a [`Worker`] from the world's
+/// pool and returns it, so buffers stop growing after the first steps (no allocation per
+/// step in steady state), and there are only as many as items ran at once.
 const CHUNK: usize = 512;
 
-/// Reusable buffers of one work item.
+/// Reusable buffers of one running work item. Results never depend on which worker an item
+/// gets: every buffer is cleared before use.
 #[derive(Debug)]
 struct Worker {
     scratch: Scratch,
     ids: Vec<u32>,
     sensed: Vec<Neighbour>,
+    /// Colliding pairs (i, j > i) found by this worker's items this step, each item's run
+    /// sorted (vehicles in order, neighbours by index).
+    pairs: Vec<(u32, u32)>,
+    /// Which runs of `pairs` came from which item: (first vehicle, start, end).
+    segments: Vec<(usize, usize, usize)>,
 }
 
 impl Worker {
@@ -150,6 +156,8 @@ impl Worker {
                 .map_err(|e| SimError::invalid("params", e.to_string()))?,
             ids: Vec::new(),
             sensed: Vec::new(),
+            pairs: Vec::new(),
+            segments: Vec::new(),
         })
     }
 }
@@ -157,81 +165,131 @@ impl Worker {
 /// The read-only snapshot every vehicle decides from.
 struct StepContext<'a> {
     states: &'a [VehicleState],
-    pre: &'a [Pre],
+    velocities: &'a [Vec2],
     vehicles: &'a [Vehicle],
     grid: &'a Grid,
     policy: &'a dyn Avoidance,
     range: Option<f64>,
+    /// Every pair's separation when all radii are equal (r + r, the same bits as r_i + r_j).
+    pair_d_sep: Option<f64>,
     params: Params,
-    t: f64,
-    dt: f64,
+    at: PairObservation,
 }
 
 impl StepContext<'_> {
+    /// Decides vehicles `first..first + steps.len()` and records their metrics.
     fn decide_chunk(
         &self,
         first: usize,
-        out: &mut [VehicleStep],
+        steps: &mut [VehicleStep],
+        accumulators: &mut [Accumulator],
+        scan: &mut Scan,
         worker: &mut Worker,
     ) -> Result<(), SimError> {
-        for (k, slot) in out.iter_mut().enumerate() {
+        let start = worker.pairs.len();
+        for (k, slot) in steps.iter_mut().enumerate() {
             *slot = self.decide_one(first + k, worker)?;
         }
+        if worker.pairs.len() > start {
+            worker.segments.push((first, start, worker.pairs.len()));
+        }
+        let states = &self.states[first..first + steps.len()];
+        *scan = observe_item(self.at, first, steps, states, accumulators);
         Ok(())
     }
 
     /// What vehicle `i` senses, wants and flies.
     fn decide_one(&self, i: usize, w: &mut Worker) -> Result<VehicleStep, SimError> {
-        let (states, vehicles) = (self.states, self.vehicles);
+        let states = self.states;
         let own = &states[i];
-        w.ids.clear();
+        let ids = &mut w.ids;
+        ids.clear();
         match self.range {
-            None => w
-                .ids
-                .extend((0..states.len() as u32).filter(|&j| j as usize != i)),
+            None => ids.extend((0..states.len() as u32).filter(|&j| j as usize != i)),
             Some(r) => {
                 let r2 = r * r;
-                let ids = &mut w.ids;
-                self.grid.for_each_candidate(i, |j| {
-                    if j != i && (states[j].position - own.position).length_squared() < r2 {
-                        ids.push(j as u32);
+                for run in self.grid.candidate_runs(i) {
+                    // Branch-free filter: whether a candidate is in range is a coin flip
+                    // to the branch predictor.
+                    let from = ids.len();
+                    let mut kept = from;
+                    ids.extend_from_slice(run);
+                    for m in from..ids.len() {
+                        let j = ids[m];
+                        let d = states[j as usize].position - own.position;
+                        ids[kept] = j;
+                        kept += usize::from((d.length_squared() < r2) & (j as usize != i));
                     }
-                });
+                    ids.truncate(kept);
+                }
                 // Index order, as in all-to-all mode: identical inputs give identical bits.
                 ids.sort_unstable();
             }
         }
+        // The neighbour list and this instant's pair observations, in one pass.
+        let vehicle = &self.vehicles[i];
+        let own_velocity = self.velocities[i];
+        let own_speed_sq = own_velocity.length_squared();
+        let mut step = VehicleStep {
+            command: Command::default(),
+            nearest: f64::INFINITY,
+            nearest_index: u32::MAX,
+            conflicted: false,
+            collisions_above: 0,
+            sensed: ids.len() as u32,
+        };
+        let mut nearest_sq = f64::INFINITY;
         w.sensed.clear();
-        let ri = vehicles[i].radius;
-        let pre = self.pre;
-        w.sensed.extend(w.ids.iter().map(|&j| {
+        for &j in ids.iter() {
             let s = &states[j as usize];
-            Neighbour {
+            let velocity = self.velocities[j as usize];
+            let d_sep = match self.pair_d_sep {
+                Some(d) => d,
+                None => vehicle.radius + self.vehicles[j as usize].radius,
+            };
+            w.sensed.push(Neighbour {
                 position: s.position,
-                velocity: pre[j as usize].velocity,
+                velocity,
                 speed: s.speed,
                 heading: s.heading,
-                d_sep: ri + vehicles[j as usize].radius,
+                d_sep,
+            });
+            let r = s.position - own.position;
+            let d_sq = r.length_squared();
+            if d_sq < nearest_sq {
+                nearest_sq = d_sq;
+                step.nearest_index = j;
             }
-        }));
-        let vehicle = &vehicles[i];
-        let t = self.t;
-        let u_desired = self.pre[i].u_desired;
+            if d_sq < d_sep * d_sep {
+                if j as usize > i {
+                    step.collisions_above += 1;
+                    w.pairs.push((i as u32, j));
+                }
+            } else if !step.conflicted {
+                let v = own_velocity - velocity;
+                let floor = RELATIVE_SPEED_FLOOR
+                    * RELATIVE_SPEED_FLOOR
+                    * (own_speed_sq + velocity.length_squared());
+                step.conflicted =
+                    v.length_squared() > floor && deconflict::conflict_relative(r, v, d_sep);
+            }
+        }
+        step.nearest = nearest_sq.sqrt();
+        let t = self.at.t;
+        let u_desired = vehicle.desired.desired(own, t);
         if !u_desired.is_finite() {
             return Err(SimError::invalid(
                 format!("vehicle {}", vehicle.id),
                 format!("desired controller returned u_desired = {u_desired} at t = {t}"),
             ));
         }
-        let mut command = self
+        step.command = self
             .policy
-            .command(&mut w.scratch, own, u_desired, &w.sensed, self.dt)
+            .command(&mut w.scratch, own, u_desired, &w.sensed, self.at.dt)
             .map_err(|e| SimError::invalid(format!("vehicle {}", vehicle.id), e.to_string()))?;
         if !vehicle.cooperative {
-            fly_desired(&mut command, self.params.u_max, u_desired);
+            fly_desired(&mut step.command, self.params.u_max, u_desired);
         }
-        let mut step = observe(i, own, self.pre[i].velocity, &w.ids, &w.sensed, command);
-        step.cross_track = vehicle.desired.cross_track(own);
         Ok(step)
     }
 }
@@ -299,6 +357,10 @@ impl World {
         }
         let vehicles = spatial_order(vehicles, settings.sensing_range);
         let states: Vec<VehicleState> = vehicles.iter().map(|v| v.start).collect();
+        let pair_d_sep = vehicles.first().map(|v| v.radius).and_then(|r| {
+            let uniform = vehicles.iter().all(|v| v.radius.to_bits() == r.to_bits());
+            uniform.then_some(r + r)
+        });
         let n = vehicles.len();
         let mut world = World {
             settings,
@@ -308,10 +370,12 @@ impl World {
             grid: Grid::new(),
             step_index: 0,
             total_steps: steps_f as usize,
-            metrics: Metrics::new(n),
+            metrics: Metrics::new(&vehicles),
             warnings: Vec::new(),
-            workers: Vec::new(),
-            pre: Vec::new(),
+            workers: Mutex::new(Vec::new()),
+            velocities: Vec::new(),
+            pair_d_sep,
+            segments: Vec::new(),
             vehicles,
         };
         world.check_initial_separation();
@@ -417,82 +481,88 @@ impl World {
         let t = self.time();
         let dt = self.settings.dt;
         let params = self.settings.params;
-        // Pre-pass in vehicle order (sequential memory, parallel): each vehicle's velocity
-        // (one sin_cos per vehicle, not per pair) and its desired control, so that the
-        // neighbour pass below touches no boxed controller.
-        let t_now = self.time();
-        let pre = |(out, (states, vehicles)): (&mut [Pre], (&[VehicleState], &[Vehicle]))| {
-            for ((p, s), v) in out.iter_mut().zip(states).zip(vehicles) {
-                *p = Pre {
-                    velocity: s.velocity(),
-                    u_desired: v.desired.desired(s, t_now),
-                };
+        // Velocities in vehicle order (sequential memory, parallel), one sin_cos per vehicle
+        // rather than one per pair.
+        let velocity = |(out, states): (&mut [Vec2], &[VehicleState])| {
+            for (v, s) in out.iter_mut().zip(states) {
+                *v = s.velocity();
             }
         };
-        self.pre.resize(n, Pre::default());
+        self.velocities.resize(n, Vec2::ZERO);
         if n <= CHUNK {
-            pre((&mut self.pre, (&self.states, &self.vehicles)));
+            velocity((&mut self.velocities, &self.states));
         } else {
-            self.pre
+            self.velocities
                 .par_chunks_mut(CHUNK)
-                .zip(
-                    self.states
-                        .par_chunks(CHUNK)
-                        .zip(self.vehicles.par_chunks(CHUNK)),
-                )
-                .for_each(pre);
+                .zip(self.states.par_chunks(CHUNK))
+                .for_each(velocity);
         }
-        let ctx = StepContext {
-            states: &self.states,
-            pre: &self.pre,
-            vehicles: &self.vehicles,
-            grid: &self.grid,
-            policy: &*self.policy,
-            range: self.settings.sensing_range,
-            params,
-            t,
-            dt,
-        };
-        let chunks = n.div_ceil(CHUNK).max(1);
-        while self.workers.len() < chunks {
-            self.workers.push(Worker::new(params)?);
-        }
-        if chunks == 1 {
-            ctx.decide_chunk(0, &mut self.steps, &mut self.workers[0])?;
-        } else {
-            self.steps
-                .par_chunks_mut(CHUNK)
-                .zip(self.workers.par_iter_mut())
-                .enumerate()
-                .try_for_each(|(c, (out, worker))| ctx.decide_chunk(c * CHUNK, out, worker))?;
-        }
-        let observation = PairObservation {
+        let at = PairObservation {
             t,
             dt,
             last: self.step_index == self.total_steps,
         };
-        let colliding = self.steps.iter().any(|s| s.collisions_above > 0);
-        if colliding && self.settings.sensing_range.is_none() {
-            // All-to-all mode builds no grid; one with cells of the largest separation
-            // finds every colliding pair in O(N).
-            let reach = 2.0 * self.vehicles.iter().map(|v| v.radius).fold(0.0, f64::max);
-            self.grid
-                .rebuild(self.states.iter().map(|s| s.position), reach);
+        let ctx = StepContext {
+            states: &self.states,
+            velocities: &self.velocities,
+            vehicles: &self.vehicles,
+            grid: &self.grid,
+            policy: &*self.policy,
+            range: self.settings.sensing_range,
+            pair_d_sep: self.pair_d_sep,
+            params,
+            at,
+        };
+        let pool = &self.workers;
+        for w in lock(pool).iter_mut() {
+            w.pairs.clear();
+            w.segments.clear();
         }
-        let (states, steps, vehicles, grid) =
-            (&self.states, &self.steps, &self.vehicles, &self.grid);
+        let run_item = |first: usize,
+                        steps: &mut [VehicleStep],
+                        accumulators: &mut [Accumulator],
+                        scan: &mut Scan|
+         -> Result<(), SimError> {
+            let taken = lock(pool).pop();
+            let mut worker = match taken {
+                Some(w) => w,
+                None => Worker::new(params)?,
+            };
+            let result = ctx.decide_chunk(first, steps, accumulators, scan, &mut worker);
+            lock(pool).push(worker);
+            result
+        };
+        let items = n.div_ceil(CHUNK).max(1);
+        let (accumulators, scans) = self.metrics.item_buffers(items);
+        if n <= CHUNK {
+            run_item(0, &mut self.steps, accumulators, &mut scans[0])?;
+        } else {
+            self.steps
+                .par_chunks_mut(CHUNK)
+                .zip(accumulators.par_chunks_mut(CHUNK))
+                .zip(scans.par_iter_mut())
+                .enumerate()
+                .try_for_each(|(c, ((steps, accumulators), scan))| {
+                    run_item(c * CHUNK, steps, accumulators, scan)
+                })?;
+        }
+        // Colliding pairs in (i, j) order: each item's run is sorted, and items cover
+        // increasing vehicle ranges, so ordering the runs by their first vehicle suffices.
+        let workers = lock(pool);
+        self.segments.clear();
+        for (k, w) in workers.iter().enumerate() {
+            self.segments
+                .extend(w.segments.iter().map(|&(first, a, b)| (first, k, a, b)));
+        }
+        self.segments.sort_unstable_by_key(|s| s.0);
+        let pairs = self
+            .segments
+            .iter()
+            .flat_map(|&(_, k, a, b)| workers[k].pairs[a..b].iter().copied());
+        self.metrics.combine(at, pairs);
+        drop(workers);
         self.metrics
-            .observe(observation, states, steps, |i, visit| {
-                // Only vehicles that reported a collision (rare) are rescanned, to name the
-                // pairs; a colliding pair is always within one grid cell's reach.
-                let pi = states[i].position;
-                grid.for_each_candidate(i, |j| {
-                    let reach = vehicles[i].radius + vehicles[j].radius;
-                    if j > i && (states[j].position - pi).length_squared() < reach * reach {
-                        visit(j);
-                    }
-                });
-            });
+            .observe_cross_track(&self.vehicles, &self.states);
         Ok(())
     }
 
@@ -549,44 +619,8 @@ impl World {
     }
 }
 
-fn observe(
-    i: usize,
-    own: &VehicleState,
-    own_velocity: Vec2,
-    ids: &[u32],
-    sensed: &[Neighbour],
-    command: Command,
-) -> VehicleStep {
-    let mut step = VehicleStep {
-        command,
-        nearest: f64::INFINITY,
-        nearest_index: u32::MAX,
-        conflicted: false,
-        collisions_above: 0,
-        sensed: ids.len() as u32,
-        cross_track: None,
-    };
-    let mut nearest_sq = f64::INFINITY;
-    for (&j, s) in ids.iter().zip(sensed) {
-        let r = s.position - own.position;
-        let d_sq = r.length_squared();
-        if d_sq < nearest_sq {
-            nearest_sq = d_sq;
-            step.nearest_index = j;
-        }
-        if d_sq < s.d_sep * s.d_sep {
-            if j as usize > i {
-                step.collisions_above += 1;
-            }
-        } else if !step.conflicted {
-            let v = own_velocity - s.velocity;
-            let floor = RELATIVE_SPEED_FLOOR
-                * RELATIVE_SPEED_FLOOR
-                * (own_velocity.length_squared() + s.velocity.length_squared());
-            step.conflicted =
-                v.length_squared() > floor && deconflict::conflict_relative(r, v, s.d_sep);
-        }
-    }
-    step.nearest = nearest_sq.sqrt();
-    step
+/// The pool's lock; a panic elsewhere while it was held leaves only whole workers behind.
+fn lock(pool: &Mutex<Vec<Worker>>) -> std::sync::MutexGuard<'_, Vec<Worker>> {
+    pool.lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
 }

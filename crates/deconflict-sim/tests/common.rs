@@ -1,16 +1,16 @@
 use deconflict::{Params, VehicleState};
-use deconflict_sim::{DesiredController, Scenario, Settings, Vehicle, World};
+use deconflict_sim::{Desired, Scenario, Settings, Vehicle, World};
 
 pub fn scenario(name: &str) -> Scenario {
     let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
     Scenario::load(path.as_ref()).expect("scenario loads")
 }
 
-pub fn vehicle(id: u32, start: VehicleState, desired: Box<dyn DesiredController>) -> Vehicle {
+pub fn vehicle(id: u32, start: VehicleState, desired: impl Into<Desired>) -> Vehicle {
     Vehicle {
         id,
         start,
-        desired,
+        desired: desired.into(),
         cooperative: true,
         radius: 1.0,
     }

@@ -11,11 +11,7 @@ use crate::common::{paper_settings, vehicle};
 fn extra_path_is_measured_up_to_the_goal() {
     let start = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
     let goal = Waypoints::new(vec![Vec2::new(10.0, 0.0)], 0.5, 1.0);
-    let mut world = World::new(
-        paper_settings(30.0),
-        vec![vehicle(0, start, Box::new(goal))],
-    )
-    .unwrap();
+    let mut world = World::new(paper_settings(30.0), vec![vehicle(0, start, goal)]).unwrap();
     world.run(|_| Ok(())).unwrap();
     let m = &world.metrics().vehicles()[0];
     let t_goal = m.time_to_goal.expect("reaches the goal");

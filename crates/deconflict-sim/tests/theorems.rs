@@ -11,8 +11,8 @@ fn head_on_min_distance(separation: f64) -> f64 {
     let a = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
     let b = VehicleState::new(separation, 0.0, PI, 1.0).unwrap();
     let vehicles = vec![
-        vehicle(0, a, Box::new(deconflict_sim::PathFollowing::paper(&a))),
-        vehicle(1, b, Box::new(deconflict_sim::PathFollowing::paper(&b))),
+        vehicle(0, a, deconflict_sim::PathFollowing::paper(&a)),
+        vehicle(1, b, deconflict_sim::PathFollowing::paper(&b)),
     ];
     let mut world = World::new(paper_settings(15.0), vehicles).unwrap();
     let mut closest = f64::INFINITY;
@@ -73,7 +73,7 @@ fn theorem1_campaign(runs: usize, seed: u64, duration: f64) {
             .enumerate()
             .map(|(i, s)| {
                 let goal = -s.position;
-                vehicle(i as u32, *s, Box::new(Waypoints::new(vec![goal], 0.5, 1.0)))
+                vehicle(i as u32, *s, Waypoints::new(vec![goal], 0.5, 1.0))
             })
             .collect();
         let mut world = World::new(paper_settings(duration), vehicles).unwrap();
