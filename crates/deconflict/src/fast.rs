@@ -274,13 +274,18 @@ pub(crate) fn push_cone(
     {
         let e_j = other.velocity;
         let q = mul_conj(r, e_j);
-        let tangent = ((dist_sq - d_sq).max(0.0)).sqrt();
+        // No edge valid ⇔ q.x L ≥ |q.y| d ⇔ q.x ≥ 0 and q.x² L² ≥ q.y² d²: about half the
+        // neighbours, decided before the square root so that a mispredicted branch is
+        // resolved early. (At equality rounding may keep a neighbour the test below drops:
+        // both its edges then fall on ψ_j and it gives no arc.)
+        let tangent_sq = (dist_sq - d_sq).max(0.0);
+        if q.x >= 0.0 && q.x * q.x * tangent_sq >= q.y * q.y * d_sq {
+            return false;
+        }
+        let tangent = tangent_sq.sqrt();
         let (along, across) = (q.x * tangent, q.y * d);
         let valid_up = along - across < 0.0;
         let valid_um = along + across < 0.0;
-        if !valid_up && !valid_um {
-            return false;
-        }
         let w = -mul_conj(mul(r, q), own_dir);
         let (a, b) = (dist_sq - 2.0 * d_sq, 2.0 * tangent * d);
         let (wa, wb) = (w * a, w * b);
