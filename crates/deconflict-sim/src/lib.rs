@@ -53,7 +53,7 @@ pub use paper::{
     quasi_steady_gamma, report_markdown, seed_sweep, sweep_collision_note, Claim, PaperRuns,
     RunEvidence, SeedRun,
 };
-pub use policy::{fly_desired, Avoidance, Command, Deconflict, NoAvoidance, Scratch};
+pub use policy::{fly_desired, Avoidance, Command, Deconflict, NoAvoidance, Scratch, Sensing};
 pub use record::{push_f64, ParamsRecord, Recording, RunSummary, TrajectoryCsv, VehicleSeries};
 pub use rng::SplitMix64;
 pub use scenario::{policy_by_name, DesiredSpec, GeneratorSpec, Scenario, ScenarioFile};

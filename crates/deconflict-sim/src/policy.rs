@@ -1,7 +1,7 @@
 //! Avoidance policies: the plug-in point where the paper's law and the baselines meet the
 //! same vehicles. A policy maps (own state, u_d, sensed vehicles) to a turn rate.
 
-use deconflict::{Controller, Error, Neighbour, Params, VehicleState};
+use deconflict::{Controller, Error, Neighbour, Params, Vec2, VehicleState};
 
 /// What one vehicle flies for one step, and the avoidance diagnostics of the paper's law.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -27,6 +27,8 @@ pub struct Scratch {
     pub controller: Controller,
     /// Buffer for ORCA's neighbour list.
     pub agents: Vec<std::borrow::Cow<'static, dodgy_2d::Agent>>,
+    /// Buffer for a shared list without the own entry (see [`Avoidance::command_sensing`]).
+    pub neighbours: Vec<Neighbour>,
 }
 
 impl Scratch {
@@ -35,8 +37,21 @@ impl Scratch {
         Ok(Scratch {
             controller: Controller::new(params)?,
             agents: Vec::new(),
+            neighbours: Vec::new(),
         })
     }
+}
+
+/// What a vehicle senses in one step, as the world hands it to a policy.
+#[derive(Clone, Copy, Debug)]
+pub struct Sensing<'a> {
+    /// The sensed vehicles; with `skip`, a list shared by all vehicles that includes the
+    /// own one (all-to-all sensing).
+    pub neighbours: &'a [Neighbour],
+    /// Index of the own entry in a shared `neighbours` list, to be skipped.
+    pub skip: Option<usize>,
+    /// e(ψ_i), the own unit heading vector (`Vec2::from_angle(own.heading)`).
+    pub own_direction: Vec2,
 }
 
 /// An avoidance method driving constant-speed, turn-rate-limited unicycles.
@@ -54,6 +69,36 @@ pub trait Avoidance: Send + Sync + core::fmt::Debug {
         sensed: &[Neighbour],
         dt: f64,
     ) -> Result<Command, Error>;
+
+    /// [`Avoidance::command`] on what the world senses for `own`, which may be a shared list
+    /// with the own entry in it. The default copies the list without that entry into
+    /// `scratch` and calls `command`; a policy that can read the shared list directly
+    /// overrides this. Both must give the same command.
+    fn command_sensing(
+        &self,
+        scratch: &mut Scratch,
+        own: &VehicleState,
+        u_desired: f64,
+        sensing: Sensing<'_>,
+        dt: f64,
+    ) -> Result<Command, Error> {
+        let Some(skip) = sensing.skip else {
+            return self.command(scratch, own, u_desired, sensing.neighbours, dt);
+        };
+        let mut list = core::mem::take(&mut scratch.neighbours);
+        list.clear();
+        list.extend(
+            sensing
+                .neighbours
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != skip)
+                .map(|(_, n)| *n),
+        );
+        let command = self.command(scratch, own, u_desired, &list, dt);
+        scratch.neighbours = list;
+        command
+    }
 }
 
 /// The paper's law, eqs. (21)–(29), through [`deconflict::Controller`].
@@ -76,14 +121,36 @@ impl Avoidance for Deconflict {
         let d = scratch
             .controller
             .decide_neighbours(own, u_desired, sensed)?;
-        Ok(Command {
-            u: d.u,
-            u_desired: d.u_desired,
-            gamma_plus: d.gamma_plus(),
-            gamma_minus: d.gamma_minus(),
-            in_conflict: d.in_conflict(),
-            follows_desired: d.follows_desired() || (d.u - d.u_desired).abs() <= 1e-12,
-        })
+        Ok(command_of(&d))
+    }
+
+    fn command_sensing(
+        &self,
+        scratch: &mut Scratch,
+        own: &VehicleState,
+        u_desired: f64,
+        sensing: Sensing<'_>,
+        _dt: f64,
+    ) -> Result<Command, Error> {
+        let d = scratch.controller.decide_prepared(
+            own,
+            sensing.own_direction,
+            u_desired,
+            sensing.neighbours,
+            sensing.skip,
+        )?;
+        Ok(command_of(&d))
+    }
+}
+
+fn command_of(d: &deconflict::Decision) -> Command {
+    Command {
+        u: d.u,
+        u_desired: d.u_desired,
+        gamma_plus: d.gamma_plus(),
+        gamma_minus: d.gamma_minus(),
+        in_conflict: d.in_conflict(),
+        follows_desired: d.follows_desired() || (d.u - d.u_desired).abs() <= 1e-12,
     }
 }
 
@@ -108,6 +175,19 @@ impl Avoidance for NoAvoidance {
         fly_desired(&mut c, scratch.controller.params().u_max, u_desired);
         Ok(c)
     }
+
+    fn command_sensing(
+        &self,
+        scratch: &mut Scratch,
+        own: &VehicleState,
+        u_desired: f64,
+        sensing: Sensing<'_>,
+        dt: f64,
+    ) -> Result<Command, Error> {
+        let mut c = Deconflict.command_sensing(scratch, own, u_desired, sensing, dt)?;
+        fly_desired(&mut c, scratch.controller.params().u_max, u_desired);
+        Ok(c)
+    }
 }
 
 /// Overrides a command with the desired control limited to ±u_max (a non-cooperative
@@ -116,4 +196,46 @@ pub fn fly_desired(c: &mut Command, u_max: f64, u_desired: f64) {
     c.u = u_desired.clamp(-u_max, u_max);
     c.u_desired = c.u;
     c.follows_desired = true;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+
+    /// Every policy gives the same command on a shared list with the own entry skipped as
+    /// on the list without it (the world hands all-to-all sensing over as a shared list).
+    #[test]
+    fn shared_lists_give_the_same_command() {
+        let mut rng = SplitMix64::new(7);
+        let mut scratch = Scratch::new(Params::default()).unwrap();
+        for name in ["deconflict", "none", "orca", "cbf", "bands"] {
+            let policy = crate::scenario::policy_by_name(name).unwrap();
+            for case in 0..200 {
+                let own = VehicleState::new(0.0, 0.0, rng.range(-3.0, 3.0), 1.0).unwrap();
+                let list: Vec<Neighbour> = (0..case % 9)
+                    .map(|_| {
+                        let p = Vec2::from_angle(rng.range(0.0, 6.3)) * rng.range(1.0, 12.0);
+                        let s = VehicleState::new(p.x, p.y, rng.range(-3.0, 3.0), 1.0).unwrap();
+                        Neighbour::from_state(&s, 2.0)
+                    })
+                    .collect();
+                let skip = case % (list.len() + 1);
+                let mut shared = list.clone();
+                shared.insert(skip, Neighbour::from_state(&own, 2.0));
+                let alone = policy
+                    .command(&mut scratch, &own, 0.1, &list, 0.01)
+                    .unwrap();
+                let sensing = Sensing {
+                    neighbours: &shared,
+                    skip: Some(skip),
+                    own_direction: Vec2::from_angle(own.heading),
+                };
+                let via_shared = policy
+                    .command_sensing(&mut scratch, &own, 0.1, sensing, 0.01)
+                    .unwrap();
+                assert_eq!(via_shared, alone, "{name}, case {case}");
+            }
+        }
+    }
 }
