@@ -66,7 +66,7 @@ fn neighbours(c: &mut Criterion) {
             let mut pairs = 0usize;
             for i in 0..n {
                 let p = pts[i];
-                grid.for_each_candidate(i, |j| {
+                grid.for_each_candidate(p, |j| {
                     pairs += usize::from(j != i && (pts[j] - p).length_squared() < range * range)
                 });
             }

@@ -100,12 +100,13 @@ impl Scan {
 
 /// One vehicle's running sums. Times in conflict and on the desired control are sums of
 /// Δt over some of the flown steps, so they are kept as step counts and summed at the end
-/// ([`DtSums`]): the same additions in the same order, so the same bits, in 4 bytes.
+/// ([`DtSums`]): the same additions in the same order, so the same bits, in 4 bytes. The
+/// distance flown adds v Δt at every flown step (speeds are constant), so it needs no
+/// per-vehicle state at all ([`repeated_sum`] at the end).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Accumulator {
     effort: f64,
     deviation: f64,
-    flown: f64,
     conflict_steps: u32,
     desired_steps: u32,
     sign_changes: u32,
@@ -132,7 +133,7 @@ impl CrossTrack {
 
 impl Accumulator {
     /// One flown instant of one vehicle.
-    fn add(&mut self, at: PairObservation, s: &VehicleStep, state: &VehicleState) {
+    fn add(&mut self, at: PairObservation, s: &VehicleStep) {
         let c = &s.command;
         // Counts saturate after 4.29e9 flown steps (over a year at Δt = 0.01 s).
         self.conflict_steps = self.conflict_steps.saturating_add(u32::from(s.conflicted));
@@ -141,7 +142,6 @@ impl Accumulator {
             .saturating_add(u32::from(c.follows_desired));
         self.effort += c.u * c.u * at.dt;
         self.deviation += (c.u - c.u_desired).abs() * at.dt;
-        self.flown += state.speed * at.dt;
         let sign = if c.u > 1e-9 {
             1
         } else if c.u < -1e-9 {
@@ -159,17 +159,16 @@ impl Accumulator {
 }
 
 /// One work item's share of an instant: its scan, and (for flown instants) its vehicles'
-/// accumulators. Vehicles `first..` are `steps`, `states` and `accumulators`.
+/// accumulators. Vehicles `first..` are `steps` and `accumulators`.
 pub(crate) fn observe_item(
     at: PairObservation,
     first: usize,
     steps: &[VehicleStep],
-    states: &[VehicleState],
     accumulators: &mut [Accumulator],
 ) -> Scan {
     if !at.last {
-        for ((acc, s), state) in accumulators.iter_mut().zip(steps).zip(states) {
-            acc.add(at, s, state);
+        for (acc, s) in accumulators.iter_mut().zip(steps) {
+            acc.add(at, s);
         }
     }
     Scan::of(first, steps)
@@ -210,6 +209,16 @@ impl DtSums {
     }
 }
 
+/// `k` copies of `a` added one at a time from 0, as a running sum over k steps adds them
+/// (no closed form gives the same bits).
+fn repeated_sum(a: f64, k: u64) -> f64 {
+    let mut sum = 0.0;
+    for _ in 0..k {
+        sum += a;
+    }
+    sum
+}
+
 /// All metrics of a run.
 #[derive(Clone, Debug, Default)]
 pub struct Metrics {
@@ -229,6 +238,8 @@ pub struct Metrics {
     flown_time: f64,
     /// Δt of the flown instants (the same at every one).
     dt: f64,
+    /// Number of flown instants.
+    flown_steps: u64,
     per_vehicle: Vec<Accumulator>,
     /// Empty unless some vehicle's controller may report a cross-track error.
     cross_track: Vec<CrossTrack>,
@@ -318,6 +329,7 @@ impl Metrics {
             self.collisions.time_inside += self.colliding_now.len() as f64 * at.dt;
             self.flown_time += at.dt;
             self.dt = at.dt;
+            self.flown_steps += 1;
         }
     }
 
@@ -362,6 +374,22 @@ impl Metrics {
                 .iter()
                 .flat_map(|a| [a.conflict_steps, a.desired_steps]),
         );
+        // Distance flown: v Δt added at each flown step, for each distinct v Δt.
+        let mut addends: Vec<u64> = states
+            .iter()
+            .map(|s| (s.speed * self.dt).to_bits())
+            .collect();
+        addends.sort_unstable();
+        addends.dedup();
+        let k = self.flown_steps;
+        let flown_sums: Vec<f64> = addends
+            .par_iter()
+            .map(|&a| repeated_sum(f64::from_bits(a), k))
+            .collect();
+        let flown_of = |s: &VehicleState| {
+            let a = (s.speed * self.dt).to_bits();
+            addends.binary_search(&a).map_or(0.0, |k| flown_sums[k])
+        };
         let no_path = CrossTrack::default();
         self.results = vehicles
             .iter()
@@ -370,11 +398,12 @@ impl Metrics {
             .enumerate()
             .map(|(i, ((v, a), now))| {
                 let x = self.cross_track.get(i).unwrap_or(&no_path);
+                let distance_flown = flown_of(now);
                 // Efficiency up to the goal where there is one: flight after it is not detour.
                 // Speeds are constant, so the distance flown by time t_c is v·t_c.
                 let (end, flown) = match (v.desired.completion_state(), v.desired.completed_at()) {
                     (Some(s), Some(t_c)) => (s, v.start.speed * t_c),
-                    _ => (*now, a.flown),
+                    _ => (*now, distance_flown),
                 };
                 let progress = v.desired.progress(&v.start, &end);
                 VehicleMetrics {
@@ -392,7 +421,7 @@ impl Metrics {
                     } else {
                         0.0
                     },
-                    distance_flown: a.flown,
+                    distance_flown,
                     mean_cross_track: (x.samples > 0).then(|| x.sum / x.samples as f64),
                     max_cross_track: (x.samples > 0).then_some(x.max),
                     extra_path_length: progress.map(|p| flown - p),

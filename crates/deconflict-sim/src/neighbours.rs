@@ -19,8 +19,6 @@ pub struct Grid {
     starts: Vec<u32>,
     /// Point indices sorted by cell, increasing index within a cell.
     order: Vec<u32>,
-    /// Cell of each point.
-    cell_of: Vec<u32>,
 }
 
 impl Grid {
@@ -60,10 +58,8 @@ impl Grid {
         self.ny = ny;
         self.starts.clear();
         self.starts.resize(nx * ny + 1, 0);
-        self.cell_of.clear();
         for p in points.clone() {
             let c = self.cell_index(p);
-            self.cell_of.push(c as u32);
             self.starts[c + 1] += 1;
         }
         for c in 0..nx * ny {
@@ -71,10 +67,11 @@ impl Grid {
         }
         self.order.clear();
         self.order.resize(n, 0);
-        // Counting sort; filling in increasing index keeps each cell's run sorted.
+        // Counting sort; filling in increasing index keeps each cell's run sorted. Cells are
+        // computed again rather than stored (4 bytes per point less).
         let mut fill = core::mem::take(&mut self.starts);
-        for (i, &c) in self.cell_of.iter().enumerate() {
-            let slot = &mut fill[c as usize];
+        for (i, p) in points.enumerate() {
+            let slot = &mut fill[self.cell_index(p)];
             self.order[*slot as usize] = i as u32;
             *slot += 1;
         }
@@ -97,11 +94,13 @@ impl Grid {
         cy * self.nx + cx
     }
 
-    /// Calls `visit(j)` for every point j in the 3×3 cells around point `i` (including i
-    /// itself), cell by cell. Callers filter by distance.
+    /// Calls `visit(j)` for every point j in the 3×3 cells around the cell of `p` (for a
+    /// point of the set, including itself), cell by cell. Every point within `range` of `p`
+    /// is visited when `p` lies in the grid's bounding box (a point of the set always
+    /// does). Callers filter by distance.
     #[inline]
-    pub fn for_each_candidate(&self, i: usize, mut visit: impl FnMut(usize)) {
-        for run in self.candidate_runs(i) {
+    pub fn for_each_candidate(&self, p: Vec2, mut visit: impl FnMut(usize)) {
+        for run in self.candidate_runs(p) {
             for &j in run {
                 visit(j as usize);
             }
@@ -111,9 +110,8 @@ impl Grid {
     /// The points of [`Grid::for_each_candidate`] as up to three runs of indices, one per
     /// row of up to three cells.
     #[inline]
-    pub fn candidate_runs(&self, i: usize) -> impl Iterator<Item = &[u32]> + '_ {
-        let c = self.cell_of[i] as usize;
-        let (cx, cy) = (c % self.nx, c / self.nx);
+    pub fn candidate_runs(&self, p: Vec2) -> impl Iterator<Item = &[u32]> + '_ {
+        let (cx, cy) = self.cell_coords(p);
         let x0 = cx.saturating_sub(1);
         let x1 = (cx + 1).min(self.nx - 1);
         (cy.saturating_sub(1)..=(cy + 1).min(self.ny - 1)).map(move |y| {
@@ -150,7 +148,7 @@ mod tests {
             grid.rebuild(pts.iter().copied(), range);
             for i in 0..pts.len() {
                 let mut found = Vec::new();
-                grid.for_each_candidate(i, |j| {
+                grid.for_each_candidate(pts[i], |j| {
                     if j != i && (pts[j] - pts[i]).length() < range {
                         found.push(j)
                     }
@@ -170,12 +168,12 @@ mod tests {
         let mut grid = Grid::new();
         grid.rebuild(pts.iter().copied(), 1.0);
         let mut count = 0;
-        grid.for_each_candidate(50, |_| count += 1);
+        grid.for_each_candidate(pts[50], |_| count += 1);
         assert!(count >= 20);
         let same = vec![Vec2::new(1.0, 1.0); 40];
         grid.rebuild(same.iter().copied(), 1.0);
         let mut count = 0;
-        grid.for_each_candidate(0, |_| count += 1);
+        grid.for_each_candidate(same[0], |_| count += 1);
         assert_eq!(count, 40);
     }
 }

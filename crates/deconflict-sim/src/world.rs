@@ -193,8 +193,7 @@ impl StepContext<'_> {
         if worker.pairs.len() > start {
             worker.segments.push((first, start, worker.pairs.len()));
         }
-        let states = &self.states[first..first + steps.len()];
-        *scan = observe_item(self.at, first, steps, states, accumulators);
+        *scan = observe_item(self.at, first, steps, accumulators);
         Ok(())
     }
 
@@ -208,7 +207,7 @@ impl StepContext<'_> {
             None => ids.extend((0..states.len() as u32).filter(|&j| j as usize != i)),
             Some(r) => {
                 let r2 = r * r;
-                for run in self.grid.candidate_runs(i) {
+                for run in self.grid.candidate_runs(own.position) {
                     // Branch-free filter: whether a candidate is in range is a coin flip
                     // to the branch predictor.
                     let from = ids.len();
@@ -394,18 +393,20 @@ impl World {
         }
     }
 
-    fn count_close_pairs(&mut self) -> (usize, (usize, usize, f64)) {
+    fn count_close_pairs(&self) -> (usize, (usize, usize, f64)) {
         let max_sep = self.vehicles.iter().map(|v| v.radius).fold(0.0, f64::max) * 2.0;
         let mut count = 0;
         let mut first = (0, 0, 0.0);
         let n = self.states.len();
-        self.grid
-            .rebuild(self.states.iter().map(|s| s.position), max_sep.max(1e-9));
+        // A grid of its own, freed before the first step, whose cells differ in size from
+        // the sensing grid's.
+        let mut grid = Grid::new();
+        grid.rebuild(self.states.iter().map(|s| s.position), max_sep.max(1e-9));
         for i in 0..n {
             let pi = self.states[i].position;
             let ri = self.vehicles[i].radius;
             let (states, vehicles) = (&self.states, &self.vehicles);
-            self.grid.for_each_candidate(i, |j| {
+            grid.for_each_candidate(pi, |j| {
                 if j > i {
                     let d = (states[j].position - pi).length();
                     if d < ri + vehicles[j].radius {
