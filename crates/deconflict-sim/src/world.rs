@@ -16,7 +16,7 @@ use crate::error::SimError;
 use crate::integrate::advance;
 use crate::metrics::{observe_item, Accumulator, Metrics, PairObservation, Scan};
 use crate::neighbours::Grid;
-use crate::policy::{fly_desired, Avoidance, Command, Deconflict, Scratch};
+use crate::policy::{fly_desired, Avoidance, Command, Deconflict, Scratch, Sensing};
 
 /// One simulated vehicle.
 #[derive(Debug)]
@@ -81,9 +81,13 @@ pub struct World {
     /// Buffers for the work items running at once (one per thread, not per item), taken
     /// and returned by each item.
     workers: Mutex<Vec<Worker>>,
-    /// Each vehicle's velocity v e(ψ) at the current step, computed before the neighbour
-    /// pass (one `sin_cos` per vehicle, not per pair).
-    velocities: Vec<Vec2>,
+    /// Each vehicle's unit heading vector e(ψ) at the current step, computed before the
+    /// neighbour pass: one `sin_cos` per vehicle, not one per pair, and none in the control
+    /// call. Velocities are e(ψ)·v, as `VehicleState::velocity` computes them.
+    directions: Vec<Vec2>,
+    /// All-to-all sensing with equal radii: one neighbour list for everyone, each vehicle
+    /// skipping its own entry.
+    shared: Vec<Neighbour>,
     /// The separation of every pair, when all radii are equal.
     pair_d_sep: Option<f64>,
     /// Colliding-pair runs of this step: (first vehicle, worker, start, end).
@@ -165,7 +169,9 @@ impl Worker {
 /// The read-only snapshot every vehicle decides from.
 struct StepContext<'a> {
     states: &'a [VehicleState],
-    velocities: &'a [Vec2],
+    directions: &'a [Vec2],
+    /// The shared all-to-all list, if there is one (empty otherwise).
+    shared: &'a [Neighbour],
     vehicles: &'a [Vehicle],
     grid: &'a Grid,
     policy: &'a dyn Avoidance,
@@ -201,79 +207,66 @@ impl StepContext<'_> {
     fn decide_one(&self, i: usize, w: &mut Worker) -> Result<VehicleStep, SimError> {
         let states = self.states;
         let own = &states[i];
-        let ids = &mut w.ids;
-        ids.clear();
-        match self.range {
-            None => ids.extend((0..states.len() as u32).filter(|&j| j as usize != i)),
-            Some(r) => {
-                let r2 = r * r;
-                for run in self.grid.candidate_runs(own.position) {
-                    // Branch-free filter: whether a candidate is in range is a coin flip
-                    // to the branch predictor.
-                    let from = ids.len();
-                    let mut kept = from;
-                    ids.extend_from_slice(run);
-                    for m in from..ids.len() {
-                        let j = ids[m];
-                        let d = states[j as usize].position - own.position;
-                        ids[kept] = j;
-                        kept += usize::from((d.length_squared() < r2) & (j as usize != i));
-                    }
-                    ids.truncate(kept);
-                }
-                // Index order, as in all-to-all mode: identical inputs give identical bits.
-                ids.sort_unstable();
-            }
-        }
-        // The neighbour list and this instant's pair observations, in one pass.
         let vehicle = &self.vehicles[i];
-        let own_velocity = self.velocities[i];
-        let own_speed_sq = own_velocity.length_squared();
-        let mut step = VehicleStep {
-            command: Command::default(),
-            nearest: f64::INFINITY,
-            nearest_index: u32::MAX,
-            conflicted: false,
-            collisions_above: 0,
-            sensed: ids.len() as u32,
-        };
-        let mut nearest_sq = f64::INFINITY;
-        w.sensed.clear();
-        for &j in ids.iter() {
-            let s = &states[j as usize];
-            let velocity = self.velocities[j as usize];
-            let d_sep = match self.pair_d_sep {
-                Some(d) => d,
-                None => vehicle.radius + self.vehicles[j as usize].radius,
-            };
-            w.sensed.push(Neighbour {
-                position: s.position,
-                velocity,
-                speed: s.speed,
-                heading: s.heading,
-                d_sep,
-            });
-            let r = s.position - own.position;
-            let d_sq = r.length_squared();
-            if d_sq < nearest_sq {
-                nearest_sq = d_sq;
-                step.nearest_index = j;
-            }
-            if d_sq < d_sep * d_sep {
-                if j as usize > i {
-                    step.collisions_above += 1;
-                    w.pairs.push((i as u32, j));
+        let own_direction = self.directions[i];
+        let mut pairs = PairScan::new(i, own, own_direction * own.speed);
+        let sensing = if !self.shared.is_empty() {
+            for (j, n) in self.shared.iter().enumerate() {
+                if j != i {
+                    pairs.observe(j as u32, n, &mut w.pairs);
                 }
-            } else if !step.conflicted {
-                let v = own_velocity - velocity;
-                let floor = RELATIVE_SPEED_FLOOR
-                    * RELATIVE_SPEED_FLOOR
-                    * (own_speed_sq + velocity.length_squared());
-                step.conflicted =
-                    v.length_squared() > floor && deconflict::conflict_relative(r, v, d_sep);
             }
-        }
-        step.nearest = nearest_sq.sqrt();
+            Sensing {
+                neighbours: self.shared,
+                skip: Some(i),
+                own_direction,
+            }
+        } else {
+            let ids = &mut w.ids;
+            ids.clear();
+            match self.range {
+                None => ids.extend((0..states.len() as u32).filter(|&j| j as usize != i)),
+                Some(r) => {
+                    let r2 = r * r;
+                    for run in self.grid.candidate_runs(own.position) {
+                        // Branch-free filter: whether a candidate is in range is a coin flip
+                        // to the branch predictor.
+                        let from = ids.len();
+                        let mut kept = from;
+                        ids.extend_from_slice(run);
+                        for m in from..ids.len() {
+                            let j = ids[m];
+                            let d = states[j as usize].position - own.position;
+                            ids[kept] = j;
+                            kept += usize::from((d.length_squared() < r2) & (j as usize != i));
+                        }
+                        ids.truncate(kept);
+                    }
+                    // Index order, as in all-to-all mode: identical inputs give identical bits.
+                    ids.sort_unstable();
+                }
+            }
+            // The neighbour list and this instant's pair observations, in one pass.
+            w.sensed.clear();
+            for &j in ids.iter() {
+                let n = neighbour(
+                    &states[j as usize],
+                    self.directions[j as usize],
+                    match self.pair_d_sep {
+                        Some(d) => d,
+                        None => vehicle.radius + self.vehicles[j as usize].radius,
+                    },
+                );
+                pairs.observe(j, &n, &mut w.pairs);
+                w.sensed.push(n);
+            }
+            Sensing {
+                neighbours: &w.sensed,
+                skip: None,
+                own_direction,
+            }
+        };
+        let mut step = pairs.finish();
         let t = self.at.t;
         let u_desired = vehicle.desired.desired(own, t);
         if !u_desired.is_finite() {
@@ -284,12 +277,85 @@ impl StepContext<'_> {
         }
         step.command = self
             .policy
-            .command(&mut w.scratch, own, u_desired, &w.sensed, self.at.dt)
+            .command_sensing(&mut w.scratch, own, u_desired, sensing, self.at.dt)
             .map_err(|e| SimError::invalid(format!("vehicle {}", vehicle.id), e.to_string()))?;
         if !vehicle.cooperative {
             fly_desired(&mut step.command, self.params.u_max, u_desired);
         }
         Ok(step)
+    }
+}
+
+/// What vehicle `j` looks like to the others this step.
+#[inline]
+fn neighbour(s: &VehicleState, direction: Vec2, d_sep: f64) -> Neighbour {
+    Neighbour {
+        position: s.position,
+        velocity: direction * s.speed,
+        speed: s.speed,
+        heading: s.heading,
+        d_sep,
+    }
+}
+
+/// One vehicle's pair observations of this instant (nearest, Definition 2 conflict,
+/// collisions with higher indices), neighbour by neighbour.
+struct PairScan {
+    i: usize,
+    position: Vec2,
+    velocity: Vec2,
+    speed_sq: f64,
+    nearest_sq: f64,
+    step: VehicleStep,
+}
+
+impl PairScan {
+    fn new(i: usize, own: &VehicleState, velocity: Vec2) -> Self {
+        PairScan {
+            i,
+            position: own.position,
+            velocity,
+            speed_sq: velocity.length_squared(),
+            nearest_sq: f64::INFINITY,
+            step: VehicleStep {
+                command: Command::default(),
+                nearest: f64::INFINITY,
+                nearest_index: u32::MAX,
+                conflicted: false,
+                collisions_above: 0,
+                sensed: 0,
+            },
+        }
+    }
+
+    fn finish(mut self) -> VehicleStep {
+        self.step.nearest = self.nearest_sq.sqrt();
+        self.step
+    }
+
+    #[inline]
+    fn observe(&mut self, j: u32, n: &Neighbour, pairs: &mut Vec<(u32, u32)>) {
+        let step = &mut self.step;
+        step.sensed += 1;
+        let r = n.position - self.position;
+        let d_sq = r.length_squared();
+        if d_sq < self.nearest_sq {
+            self.nearest_sq = d_sq;
+            step.nearest_index = j;
+        }
+        if d_sq < n.d_sep * n.d_sep {
+            if j as usize > self.i {
+                step.collisions_above += 1;
+                pairs.push((self.i as u32, j));
+            }
+        } else if !step.conflicted {
+            let v = self.velocity - n.velocity;
+            let floor = RELATIVE_SPEED_FLOOR
+                * RELATIVE_SPEED_FLOOR
+                * (self.speed_sq + n.velocity.length_squared());
+            step.conflicted =
+                v.length_squared() > floor && deconflict::conflict_relative(r, v, n.d_sep);
+        }
     }
 }
 
@@ -372,7 +438,8 @@ impl World {
             metrics: Metrics::new(&vehicles),
             warnings: Vec::new(),
             workers: Mutex::new(Vec::new()),
-            velocities: Vec::new(),
+            directions: Vec::new(),
+            shared: Vec::new(),
             pair_d_sep,
             segments: Vec::new(),
             vehicles,
@@ -482,21 +549,31 @@ impl World {
         let t = self.time();
         let dt = self.settings.dt;
         let params = self.settings.params;
-        // Velocities in vehicle order (sequential memory, parallel), one sin_cos per vehicle
-        // rather than one per pair.
-        let velocity = |(out, states): (&mut [Vec2], &[VehicleState])| {
-            for (v, s) in out.iter_mut().zip(states) {
-                *v = s.velocity();
+        // Heading vectors in vehicle order (sequential memory, parallel), one sin_cos per
+        // vehicle rather than one per pair.
+        let direction = |(out, states): (&mut [Vec2], &[VehicleState])| {
+            for (e, s) in out.iter_mut().zip(states) {
+                *e = Vec2::from_angle(s.heading);
             }
         };
-        self.velocities.resize(n, Vec2::ZERO);
+        self.directions.resize(n, Vec2::ZERO);
         if n <= CHUNK {
-            velocity((&mut self.velocities, &self.states));
+            direction((&mut self.directions, &self.states));
         } else {
-            self.velocities
+            self.directions
                 .par_chunks_mut(CHUNK)
                 .zip(self.states.par_chunks(CHUNK))
-                .for_each(velocity);
+                .for_each(direction);
+        }
+        self.shared.clear();
+        if let (None, Some(d_sep)) = (self.settings.sensing_range, self.pair_d_sep) {
+            let (states, directions) = (&self.states, &self.directions);
+            self.shared.extend(
+                states
+                    .iter()
+                    .zip(directions)
+                    .map(|(s, &e)| neighbour(s, e, d_sep)),
+            );
         }
         let at = PairObservation {
             t,
@@ -505,7 +582,8 @@ impl World {
         };
         let ctx = StepContext {
             states: &self.states,
-            velocities: &self.velocities,
+            directions: &self.directions,
+            shared: &self.shared,
             vehicles: &self.vehicles,
             grid: &self.grid,
             policy: &*self.policy,
