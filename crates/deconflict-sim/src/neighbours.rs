@@ -6,7 +6,18 @@
 //! the vehicle. The world sorts each neighbour list by vehicle index, so sensing through the
 //! grid with a range covering everyone is bit-identical to all-to-all.
 
-use deconflict::Vec2;
+use deconflict::{Vec2, VehicleState};
+use rayon::prelude::*;
+
+/// The bounding box of `points`: (lower-left, upper-right); inverted for no points.
+fn bounds(points: impl Iterator<Item = Vec2>) -> (Vec2, Vec2) {
+    let (mut lo, mut hi) = (Vec2::new(f64::MAX, f64::MAX), Vec2::new(f64::MIN, f64::MIN));
+    for p in points {
+        lo = Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
+    }
+    (lo, hi)
+}
 
 /// A uniform grid over a set of points, rebuilt in place (no allocation once warmed up).
 #[derive(Clone, Debug, Default)]
@@ -31,12 +42,41 @@ impl Grid {
     /// when the bounding box would need more than ~4 cells per point (sparse outliers),
     /// which keeps memory O(N) and stays correct: a query only needs side ≥ range.
     pub fn rebuild(&mut self, points: impl ExactSizeIterator<Item = Vec2> + Clone, range: f64) {
-        let n = points.len();
-        let (mut lo, mut hi) = (Vec2::new(f64::MAX, f64::MAX), Vec2::new(f64::MIN, f64::MIN));
-        for p in points.clone() {
-            lo = Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
-            hi = Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
+        let (lo, hi) = bounds(points.clone());
+        self.rebuild_within(points, lo, hi, range);
+    }
+
+    /// [`Grid::rebuild`] over the positions of `states`, with the bounding box found in
+    /// parallel (minima and maxima: the same box for any split).
+    pub(crate) fn rebuild_states(&mut self, states: &[VehicleState], range: f64) {
+        const SPLIT: usize = 4096;
+        if states.len() <= SPLIT {
+            // Small worlds stay on the calling thread.
+            return self.rebuild(states.iter().map(|s| s.position), range);
         }
+        let (lo, hi) = states
+            .par_chunks(SPLIT)
+            .map(|c| bounds(c.iter().map(|s| s.position)))
+            .reduce(
+                || bounds(core::iter::empty()),
+                |(lo_a, hi_a), (lo_b, hi_b)| {
+                    (
+                        Vec2::new(lo_a.x.min(lo_b.x), lo_a.y.min(lo_b.y)),
+                        Vec2::new(hi_a.x.max(hi_b.x), hi_a.y.max(hi_b.y)),
+                    )
+                },
+            );
+        self.rebuild_within(states.iter().map(|s| s.position), lo, hi, range);
+    }
+
+    fn rebuild_within(
+        &mut self,
+        points: impl ExactSizeIterator<Item = Vec2> + Clone,
+        mut lo: Vec2,
+        mut hi: Vec2,
+        range: f64,
+    ) {
+        let n = points.len();
         if n == 0 {
             lo = Vec2::ZERO;
             hi = Vec2::ZERO;

@@ -228,9 +228,20 @@ impl StepContext<'_> {
                 None => ids.extend((0..states.len() as u32).filter(|&j| j as usize != i)),
                 Some(r) => {
                     let r2 = r * r;
+                    let total: usize = self
+                        .grid
+                        .candidate_runs(own.position)
+                        .map(<[u32]>::len)
+                        .sum();
+                    if ids.capacity() < total {
+                        // Headroom, up to everyone: candidates outnumber neighbours, and
+                        // grow as traffic converges.
+                        ids.reserve((2 * total).min(states.len()).max(total));
+                    }
                     for run in self.grid.candidate_runs(own.position) {
                         // Branch-free filter: whether a candidate is in range is a coin flip
                         // to the branch predictor.
+                        // Vehicle i itself passes (distance 0) and is skipped below.
                         let from = ids.len();
                         let mut kept = from;
                         ids.extend_from_slice(run);
@@ -238,12 +249,15 @@ impl StepContext<'_> {
                             let j = ids[m];
                             let d = states[j as usize].position - own.position;
                             ids[kept] = j;
-                            kept += usize::from((d.length_squared() < r2) & (j as usize != i));
+                            kept += usize::from(d.length_squared() < r2);
                         }
                         ids.truncate(kept);
                     }
                     // Index order, as in all-to-all mode: identical inputs give identical bits.
                     ids.sort_unstable();
+                    if let Ok(own_slot) = ids.binary_search(&(i as u32)) {
+                        ids.remove(own_slot);
+                    }
                 }
             }
             // The neighbour list and this instant's pair observations, in one pass.
@@ -542,28 +556,38 @@ impl World {
     /// of this instant.
     pub fn decide(&mut self) -> Result<(), SimError> {
         let n = self.states.len();
-        if let Some(range) = self.settings.sensing_range {
-            self.grid
-                .rebuild(self.states.iter().map(|s| s.position), range);
-        }
         let t = self.time();
         let dt = self.settings.dt;
         let params = self.settings.params;
         // Heading vectors in vehicle order (sequential memory, parallel), one sin_cos per
-        // vehicle rather than one per pair.
+        // vehicle rather than one per pair; meanwhile, the grid rebuild on another thread.
         let direction = |(out, states): (&mut [Vec2], &[VehicleState])| {
             for (e, s) in out.iter_mut().zip(states) {
                 *e = Vec2::from_angle(s.heading);
             }
         };
         self.directions.resize(n, Vec2::ZERO);
+        let (states, directions, grid) = (&self.states, &mut self.directions, &mut self.grid);
+        let range = self.settings.sensing_range;
         if n <= CHUNK {
-            direction((&mut self.directions, &self.states));
+            if let Some(range) = range {
+                grid.rebuild_states(states, range);
+            }
+            direction((directions, states));
         } else {
-            self.directions
-                .par_chunks_mut(CHUNK)
-                .zip(self.states.par_chunks(CHUNK))
-                .for_each(direction);
+            rayon::join(
+                || {
+                    if let Some(range) = range {
+                        grid.rebuild_states(states, range);
+                    }
+                },
+                || {
+                    directions
+                        .par_chunks_mut(CHUNK)
+                        .zip(states.par_chunks(CHUNK))
+                        .for_each(direction)
+                },
+            );
         }
         self.shared.clear();
         if let (None, Some(d_sep)) = (self.settings.sensing_range, self.pair_d_sep) {
