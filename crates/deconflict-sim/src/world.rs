@@ -228,36 +228,28 @@ impl StepContext<'_> {
                 None => ids.extend((0..states.len() as u32).filter(|&j| j as usize != i)),
                 Some(r) => {
                     let r2 = r * r;
-                    let total: usize = self
-                        .grid
-                        .candidate_runs(own.position)
-                        .map(<[u32]>::len)
-                        .sum();
-                    if ids.capacity() < total {
-                        // Headroom, up to everyone: candidates outnumber neighbours, and
-                        // grow as traffic converges.
-                        ids.reserve((2 * total).min(states.len()).max(total));
-                    }
                     for run in self.grid.candidate_runs(own.position) {
                         // Branch-free filter: whether a candidate is in range is a coin flip
                         // to the branch predictor.
-                        // Vehicle i itself passes (distance 0) and is skipped below.
                         let from = ids.len();
+                        let need = from + run.len();
+                        if ids.capacity() < need {
+                            // Headroom, up to everyone: candidates outnumber neighbours,
+                            // and grow as traffic converges.
+                            ids.reserve((2 * need).min(states.len()).max(need) - from);
+                        }
                         let mut kept = from;
                         ids.extend_from_slice(run);
                         for m in from..ids.len() {
                             let j = ids[m];
                             let d = states[j as usize].position - own.position;
                             ids[kept] = j;
-                            kept += usize::from(d.length_squared() < r2);
+                            kept += usize::from((d.length_squared() < r2) & (j as usize != i));
                         }
                         ids.truncate(kept);
                     }
                     // Index order, as in all-to-all mode: identical inputs give identical bits.
                     ids.sort_unstable();
-                    if let Ok(own_slot) = ids.binary_search(&(i as u32)) {
-                        ids.remove(own_slot);
-                    }
                 }
             }
             // The neighbour list and this instant's pair observations, in one pass.
