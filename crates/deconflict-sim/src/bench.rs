@@ -82,7 +82,8 @@ pub fn neighbour_lists(k: usize, cases: usize, seed: u64) -> Vec<(VehicleState, 
         .collect()
 }
 
-/// Times both methods on the same lists; `rounds` passes over `cases` lists.
+/// Times both methods on the same lists; `rounds` passes over `cases` distinct lists (use
+/// thousands: see `run_report`).
 pub fn control_cost(k: usize, cases: usize, rounds: usize) -> ControlCost {
     let lists = neighbour_lists(k, cases, 0xC0FFEE);
     let mut controller = Controller::new(Params::default()).expect("default params are valid");
@@ -203,7 +204,11 @@ pub fn run_report(quick: bool) -> Result<BenchReport, SimError> {
     // reused and hide part of the world's footprint.
     let memory_n = if quick { 10_000 } else { 1_000_000 };
     let bytes_per_vehicle = bytes_per_vehicle(memory_n)?;
-    let (cases, rounds) = if quick { (256, 4) } else { (256, 200) };
+    // 4096 distinct lists per k: every call meets fresh geometry, as in a simulation. With
+    // a few hundred lists replayed many times, the CPU's branch predictor learns the
+    // sequence of outcomes and flatters branchy code (the paper's law by about 1.7×, ORCA
+    // by about 1.3×, on the 2-core machine).
+    let (cases, rounds) = if quick { (256, 2) } else { (4096, 12) };
     let control = [5, 10, 30]
         .iter()
         .map(|&k| control_cost(k, cases, rounds))
