@@ -11,7 +11,8 @@ use deconflict_sim::{Grid, Orca, SplitMix64};
 fn control(c: &mut Criterion) {
     let mut group = c.benchmark_group("control_per_vehicle");
     for k in [5usize, 10, 30] {
-        let lists = neighbour_lists(k, 256, 0xC0FFEE);
+        // Thousands of distinct lists: fresh geometry per call (see `bench::run_report`).
+        let lists = neighbour_lists(k, 4096, 0xC0FFEE);
         let mut controller = Controller::new(Params::default()).unwrap();
         group.bench_with_input(BenchmarkId::new("deconflict", k), &lists, |b, lists| {
             let mut i = 0;

@@ -17,7 +17,8 @@
 //! bands, none of which are modelled here.
 //!
 //! # Runtime
-//! That of [`deconflict::Controller::decide_neighbours`]: O(k log k) for k neighbours.
+//! That of [`deconflict::Controller::decide_neighbours`]: O(k) for k neighbours in the common
+//! case, O(k log k) at worst.
 
 use deconflict::{Error, Neighbour, Situation, Turn, VehicleState};
 
