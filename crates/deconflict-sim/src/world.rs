@@ -426,6 +426,29 @@ impl World {
                 ));
             }
         }
+        if let Some(r) = settings.sensing_range {
+            // Collisions (Definition 1) are observed among sensed pairs, so a range below a
+            // pair's separation would leave collisions between vehicles out of range uncounted.
+            let (mut first, mut second) = (0.0f64, 0.0f64);
+            for v in &vehicles {
+                if v.radius > first {
+                    (first, second) = (v.radius, first);
+                } else if v.radius > second {
+                    second = v.radius;
+                }
+            }
+            let widest = first + second;
+            if vehicles.len() >= 2 && r < widest {
+                return Err(SimError::invalid(
+                    "sensing_range",
+                    format!(
+                        "{r} is below the largest pair separation {widest} (sum of the two \
+                         largest radii): collisions between vehicles out of range would go \
+                         uncounted; use a range of at least {widest}"
+                    ),
+                ));
+            }
+        }
         let vehicles = spatial_order(vehicles, settings.sensing_range);
         let states: Vec<VehicleState> = vehicles.iter().map(|v| v.start).collect();
         let pair_d_sep = vehicles.first().map(|v| v.radius).and_then(|r| {

@@ -21,3 +21,29 @@ fn extra_path_is_measured_up_to_the_goal() {
     assert!(extra.abs() < 0.02, "extra path {extra}");
     assert!((m.distance_flown - 30.0).abs() < 1e-9);
 }
+
+/// Collisions are counted among sensed pairs, so a sensing range below a pair's separation is
+/// refused with an error naming the field, rather than silently missing collisions.
+#[test]
+fn a_sensing_range_below_the_pair_separation_is_refused() {
+    let a = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
+    let b = VehicleState::new(1.5, 0.0, 0.0, 1.0).unwrap();
+    let fleet = || {
+        vec![
+            vehicle(0, a, deconflict_sim::ConstantTurn { rate: 0.0 }),
+            vehicle(1, b, deconflict_sim::ConstantTurn { rate: 0.0 }),
+        ]
+    };
+    let mut settings = paper_settings(1.0);
+    settings.sensing_range = Some(1.9);
+    let err = World::new(settings, fleet()).unwrap_err().to_string();
+    assert!(
+        err.contains("sensing_range") && err.contains("1.9"),
+        "{err}"
+    );
+    // At the separation itself the overlapping pair is sensed and its collision counted.
+    settings.sensing_range = Some(2.0);
+    let mut world = World::new(settings, fleet()).unwrap();
+    world.run(|_| Ok(())).unwrap();
+    assert!(!world.metrics().collisions().pairs.is_empty());
+}
