@@ -209,8 +209,24 @@ mod tests {
     fn shared_lists_give_the_same_command() {
         let mut rng = SplitMix64::new(7);
         let mut scratch = Scratch::new(Params::default()).unwrap();
-        for name in ["deconflict", "none", "orca", "cbf", "bands"] {
-            let policy = crate::scenario::policy_by_name(name).unwrap();
+        let variants: [(&str, Box<dyn Avoidance>); 2] = [
+            (
+                "deconflict-asymmetric",
+                Box::new(crate::variants::AsymmetricDeconflict {
+                    right_fraction: 0.5,
+                }),
+            ),
+            (
+                "orca-margin",
+                Box::new(crate::variants::OrcaWithMargin {
+                    orca: crate::orca::Orca::default(),
+                    margin: 0.2,
+                }),
+            ),
+        ];
+        let named = ["deconflict", "none", "orca", "cbf", "bands"]
+            .map(|name| (name, crate::scenario::policy_by_name(name).unwrap()));
+        for (name, policy) in named.into_iter().chain(variants) {
             for case in 0..200 {
                 let own = VehicleState::new(0.0, 0.0, rng.range(-3.0, 3.0), 1.0).unwrap();
                 let list: Vec<Neighbour> = (0..case % 9)

@@ -6,7 +6,7 @@ use std::cell::RefCell;
 use deconflict::{Error, Neighbour, VehicleState};
 
 use crate::orca::Orca;
-use crate::policy::{Avoidance, Command, Deconflict, Scratch};
+use crate::policy::{Avoidance, Command, Deconflict, Scratch, Sensing};
 
 /// The paper's law with u_d saturated by eq. (42) before the law:
 ///
@@ -39,6 +39,19 @@ impl Avoidance for AsymmetricDeconflict {
         let u_max = scratch.controller.params().u_max;
         let limited = u_desired.clamp(-self.right_fraction * u_max, u_max);
         Deconflict.command(scratch, own, limited, sensed, dt)
+    }
+
+    fn command_sensing(
+        &self,
+        scratch: &mut Scratch,
+        own: &VehicleState,
+        u_desired: f64,
+        sensing: Sensing<'_>,
+        dt: f64,
+    ) -> Result<Command, Error> {
+        let u_max = scratch.controller.params().u_max;
+        let limited = u_desired.clamp(-self.right_fraction * u_max, u_max);
+        Deconflict.command_sensing(scratch, own, limited, sensing, dt)
     }
 }
 
