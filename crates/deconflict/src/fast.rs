@@ -393,14 +393,7 @@ pub(crate) fn fast_gammas(
         if cones.inner_hi.value <= 4.0 {
             // Free, unless the gap around the heading is narrower than the merge tolerance.
             if cones.first.value + 4.0 > cones.last.value + MERGE_TOLERANCE {
-                let (first, last) = (&all[cones.first.index], &all[cones.last.index]);
-                return Gammas {
-                    gamma_plus: cw(last.hi),
-                    gamma_minus: ccw(first.lo),
-                    situation: Situation::Free,
-                    plus_source: Some(last.end_source),
-                    minus_source: Some(first.start_source),
-                };
+                return free_gammas(&all[cones.first.index], &all[cones.last.index]);
             }
         } else if let Some(gammas) = conflict_gammas(all, cones.inner_lo, cones.inner_hi, outside) {
             return gammas;
@@ -479,96 +472,104 @@ fn conflict_gammas(
         touches | touches_wrapped
     };
     outside.clear();
-    for pass in 0..MAX_PASSES {
+    outside.extend(0..cones.len() as u32);
+    for _ in 0..MAX_PASSES {
         let (lo_before, hi_before) = (lo.value, hi.value);
         // The arcs left outside: the gap beyond the left exit ends at the smallest start,
         // the gap beyond the right exit at the largest end.
         let mut beyond_left = Extreme::lowest_start();
         let mut beyond_right = Extreme::highest_end();
-        let mut note = |i: usize| {
-            beyond_left.take_lower(cones[i].start, i, true);
-            beyond_right.take_higher(cones[i].end, i, true);
-        };
-        if pass == 0 {
-            for i in 0..cones.len() {
-                if !absorb(&mut lo, &mut hi, i) {
-                    outside.push(i as u32);
-                    note(i);
-                }
+        let mut kept = 0;
+        for k in 0..outside.len() {
+            let i = outside[k] as usize;
+            if !absorb(&mut lo, &mut hi, i) {
+                outside[kept] = i as u32;
+                kept += 1;
+                beyond_left.take_lower(cones[i].start, i, true);
+                beyond_right.take_higher(cones[i].end, i, true);
             }
-        } else {
-            let mut kept = 0;
-            for k in 0..outside.len() {
-                let i = outside[k] as usize;
-                if !absorb(&mut lo, &mut hi, i) {
-                    outside[kept] = i as u32;
-                    kept += 1;
-                    note(i);
-                }
-            }
-            outside.truncate(kept);
         }
-        let (start, end) = (&cones[lo.index], &cones[hi.index]);
-        if hi.value - lo.value >= 4.0 - MERGE_TOLERANCE {
-            return Some(Gammas {
-                gamma_plus: -PI,
-                gamma_minus: PI,
-                situation: Situation::Surrounded,
-                plus_source: Some(end.end_source),
-                minus_source: Some(start.start_source),
-            });
-        }
-        if lo.value != lo_before || hi.value != hi_before {
-            continue;
-        }
-        let alone = beyond_left.value == f64::INFINITY;
-        // The nearer exit. A pseudo-angle grows at most as fast as the angle (dP/dθ ∈
-        // [1/2, 1]), so exits whose pseudo-angles differ by more than CLEAR_EXIT differ by
-        // more than TIE_TOLERANCE in radians: only near-ties need both in radians.
-        const CLEAR_EXIT: f64 = 1e-8;
-        let left_turn = hi.value - 4.0;
-        let right_turn = 4.0 - lo.value; // lo > 0 here: lo = 0 < 4 < hi is a full circle
-
-        let go_left = if left_turn + CLEAR_EXIT < right_turn {
-            true
-        } else if right_turn + CLEAR_EXIT < left_turn {
-            false
-        } else {
-            ccw(end.hi) <= cw(start.lo) + TIE_TOLERANCE
-        };
-        return Some(if go_left {
-            let exit_left = ccw(end.hi);
-            // The gap beyond the left exit ends where the next arc starts (if the arc is
-            // alone: where it starts itself, a turn on).
-            let next = if alone {
-                start
+        outside.truncate(kept);
+        let full_circle = hi.value - lo.value >= 4.0 - MERGE_TOLERANCE;
+        if full_circle || (lo.value == lo_before && hi.value == hi_before) {
+            let (start, end) = (&cones[lo.index], &cones[hi.index]);
+            // Alone: the gaps beyond its exits end at its own far edges, a turn on.
+            let (next, previous) = if kept == 0 {
+                (start, end)
             } else {
-                &cones[beyond_left.index]
+                (&cones[beyond_left.index], &cones[beyond_right.index])
             };
-            Gammas {
-                gamma_plus: -exit_left,
-                gamma_minus: ccw(next.lo),
-                situation: Situation::Conflict { exit: Turn::Left },
-                plus_source: Some(end.end_source),
-                minus_source: Some(next.start_source),
-            }
-        } else {
-            let exit_right = cw(start.lo);
-            let previous = if alone {
-                end
-            } else {
-                &cones[beyond_right.index]
-            };
-            Gammas {
-                gamma_plus: cw(previous.hi),
-                gamma_minus: -exit_right,
-                situation: Situation::Conflict { exit: Turn::Right },
-                plus_source: Some(previous.end_source),
-                minus_source: Some(start.start_source),
-            }
-        });
+            return Some(inside_gammas(
+                start, end, lo.value, hi.value, next, previous,
+            ));
+        }
     }
     None
+}
+
+/// γ± when no arc contains the heading: the free gap runs from `last`'s end (the most the
+/// vehicle can turn right) to `first`'s start (the most it can turn left).
+fn free_gammas(first: &FastArc, last: &FastArc) -> Gammas {
+    Gammas {
+        gamma_plus: cw(last.hi),
+        gamma_minus: ccw(first.lo),
+        situation: Situation::Free,
+        plus_source: Some(last.end_source),
+        minus_source: Some(first.start_source),
+    }
+}
+
+/// γ± with the heading inside the united arc from `start`'s clockwise edge (pseudo-angle
+/// `lo` ∈ [0, 4)) to `end`'s counter-clockwise edge (`hi` > 4): surrounded if that is the
+/// whole circle; otherwise the nearer exit, and beyond it the gap up to `next` (after a left
+/// exit) or `previous` (before a right exit).
+fn inside_gammas(
+    start: &FastArc,
+    end: &FastArc,
+    lo: f64,
+    hi: f64,
+    next: &FastArc,
+    previous: &FastArc,
+) -> Gammas {
+    if hi - lo >= 4.0 - MERGE_TOLERANCE {
+        return Gammas {
+            gamma_plus: -PI,
+            gamma_minus: PI,
+            situation: Situation::Surrounded,
+            plus_source: Some(end.end_source),
+            minus_source: Some(start.start_source),
+        };
+    }
+    // The nearer exit. A pseudo-angle grows at most as fast as the angle (dP/dθ ∈ [1/2, 1]),
+    // so exits whose pseudo-angles differ by more than CLEAR_EXIT differ by more than
+    // TIE_TOLERANCE in radians: only near-ties need both in radians.
+    const CLEAR_EXIT: f64 = 1e-8;
+    let left_turn = hi - 4.0;
+    let right_turn = 4.0 - lo; // lo > 0 here: lo = 0 < 4 < hi is a full circle
+    let go_left = if left_turn + CLEAR_EXIT < right_turn {
+        true
+    } else if right_turn + CLEAR_EXIT < left_turn {
+        false
+    } else {
+        ccw(end.hi) <= cw(start.lo) + TIE_TOLERANCE
+    };
+    if go_left {
+        Gammas {
+            gamma_plus: -ccw(end.hi),
+            gamma_minus: ccw(next.lo),
+            situation: Situation::Conflict { exit: Turn::Left },
+            plus_source: Some(end.end_source),
+            minus_source: Some(next.start_source),
+        }
+    } else {
+        Gammas {
+            gamma_plus: cw(previous.hi),
+            gamma_minus: -cw(start.lo),
+            situation: Situation::Conflict { exit: Turn::Right },
+            plus_source: Some(previous.end_source),
+            minus_source: Some(start.start_source),
+        }
+    }
 }
 
 /// Unites `cones` into disjoint `arcs` in increasing start (the one containing the own
@@ -620,52 +621,18 @@ pub(crate) fn unite(cones: &[FastArc], keys: &mut Vec<u128>, arcs: &mut Vec<Fast
 
 /// γ± from united arcs (non-empty), by the rules of [`united_gammas`](crate::united_gammas).
 fn gammas_of_united(arcs: &[FastArc]) -> Gammas {
-    let last = arcs[arcs.len() - 1];
-    if last.end - last.start >= 4.0 - MERGE_TOLERANCE {
-        return Gammas {
-            gamma_plus: -PI,
-            gamma_minus: PI,
-            situation: Situation::Surrounded,
-            plus_source: Some(last.end_source),
-            minus_source: Some(last.start_source),
-        };
+    let (first, last) = (&arcs[0], &arcs[arcs.len() - 1]);
+    if last.end <= 4.0 && last.end - last.start < 4.0 - MERGE_TOLERANCE {
+        return free_gammas(first, last);
     }
-    let first = arcs[0];
-    if last.end <= 4.0 {
-        return Gammas {
-            gamma_plus: cw(last.hi),
-            gamma_minus: ccw(first.lo),
-            situation: Situation::Free,
-            plus_source: Some(last.end_source),
-            minus_source: Some(first.start_source),
-        };
-    }
-    let exit_left = ccw(last.hi);
-    let exit_right = cw(last.lo);
-    let single = arcs.len() == 1;
-    if exit_left <= exit_right + TIE_TOLERANCE {
-        let (gap_end, source) = if single {
-            (ccw(last.lo), last.start_source)
-        } else {
-            (ccw(first.lo), first.start_source)
-        };
-        Gammas {
-            gamma_plus: -exit_left,
-            gamma_minus: gap_end,
-            situation: Situation::Conflict { exit: Turn::Left },
-            plus_source: Some(last.end_source),
-            minus_source: Some(source),
-        }
+    // The arc containing the heading is last; the one before it ends the gap beyond its
+    // right exit, the first starts the gap beyond its left exit (itself, if alone).
+    let (next, previous) = if arcs.len() == 1 {
+        (last, last)
     } else {
-        let previous = if single { last } else { arcs[arcs.len() - 2] };
-        Gammas {
-            gamma_plus: cw(previous.hi),
-            gamma_minus: -exit_right,
-            situation: Situation::Conflict { exit: Turn::Right },
-            plus_source: Some(previous.end_source),
-            minus_source: Some(last.start_source),
-        }
-    }
+        (first, &arcs[arcs.len() - 2])
+    };
+    inside_gammas(last, last, last.start, last.end, next, previous)
 }
 
 /// Tags a fast arc in absolute radians (diagnostics).
