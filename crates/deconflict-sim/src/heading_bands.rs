@@ -22,7 +22,7 @@
 
 use deconflict::{Error, Neighbour, Situation, Turn, VehicleState};
 
-use crate::policy::{Avoidance, Command, Scratch};
+use crate::policy::{command_of, Avoidance, Command, Scratch};
 
 /// Heading bands, turn at u_max to the nearest conflict-free heading (module docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -54,10 +54,8 @@ impl Avoidance for HeadingBands {
         Ok(Command {
             u,
             u_desired: u_d,
-            gamma_plus: d.gamma_plus(),
-            gamma_minus: d.gamma_minus(),
-            in_conflict: d.in_conflict(),
             follows_desired: (u - u_d).abs() <= 1e-12,
+            ..command_of(&d)
         })
     }
 }

@@ -54,6 +54,17 @@ pub struct Sensing<'a> {
     pub own_direction: Vec2,
 }
 
+impl<'a> Sensing<'a> {
+    /// A vehicle's own list of what it senses (nothing to skip).
+    pub fn list(own: &VehicleState, neighbours: &'a [Neighbour]) -> Self {
+        Sensing {
+            neighbours,
+            skip: None,
+            own_direction: Vec2::from_angle(own.heading),
+        }
+    }
+}
+
 /// An avoidance method driving constant-speed, turn-rate-limited unicycles.
 pub trait Avoidance: Send + Sync + core::fmt::Debug {
     /// Short name for reports, e.g. "deconflict".
@@ -116,12 +127,10 @@ impl Avoidance for Deconflict {
         own: &VehicleState,
         u_desired: f64,
         sensed: &[Neighbour],
-        _dt: f64,
+        dt: f64,
     ) -> Result<Command, Error> {
-        let d = scratch
-            .controller
-            .decide_neighbours(own, u_desired, sensed)?;
-        Ok(command_of(&d))
+        let sensing = Sensing::list(own, sensed);
+        self.command_sensing(scratch, own, u_desired, sensing, dt)
     }
 
     fn command_sensing(
@@ -143,7 +152,8 @@ impl Avoidance for Deconflict {
     }
 }
 
-fn command_of(d: &deconflict::Decision) -> Command {
+/// The command the paper's law's decision `d` flies.
+pub(crate) fn command_of(d: &deconflict::Decision) -> Command {
     Command {
         u: d.u,
         u_desired: d.u_desired,
@@ -171,9 +181,8 @@ impl Avoidance for NoAvoidance {
         sensed: &[Neighbour],
         dt: f64,
     ) -> Result<Command, Error> {
-        let mut c = Deconflict.command(scratch, own, u_desired, sensed, dt)?;
-        fly_desired(&mut c, scratch.controller.params().u_max, u_desired);
-        Ok(c)
+        let sensing = Sensing::list(own, sensed);
+        self.command_sensing(scratch, own, u_desired, sensing, dt)
     }
 
     fn command_sensing(

@@ -36,9 +36,8 @@ impl Avoidance for AsymmetricDeconflict {
         sensed: &[Neighbour],
         dt: f64,
     ) -> Result<Command, Error> {
-        let u_max = scratch.controller.params().u_max;
-        let limited = u_desired.clamp(-self.right_fraction * u_max, u_max);
-        Deconflict.command(scratch, own, limited, sensed, dt)
+        let sensing = Sensing::list(own, sensed);
+        self.command_sensing(scratch, own, u_desired, sensing, dt)
     }
 
     fn command_sensing(
