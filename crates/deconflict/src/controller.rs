@@ -199,13 +199,13 @@ impl Controller {
         check("own_direction.x", own_direction.x, |_| true, "finite")?;
         check("own_direction.y", own_direction.y, |_| true, "finite")?;
         self.reserve(neighbours.len());
-        let split = skip.unwrap_or(usize::MAX).min(neighbours.len());
-        let before = self.push_all(own, own_direction, &neighbours[..split], 0)?;
-        let after = match (skip, neighbours.get(split + 1..)) {
-            (Some(_), Some(rest)) => self.push_all(own, own_direction, rest, split + 1)?,
-            _ => 0,
+        let (before, after) = match skip {
+            Some(i) if i < neighbours.len() => (&neighbours[..i], &neighbours[i + 1..]),
+            _ => (neighbours, &[][..]),
         };
-        self.finish(u_desired, before + after)
+        let violations = self.push_all(own, own_direction, before, 0)?
+            + self.push_all(own, own_direction, after, before.len() + 1)?;
+        self.finish(u_desired, violations)
     }
 
     /// Pushes the cones of `neighbours`, the first of which has index `first_index` in the
