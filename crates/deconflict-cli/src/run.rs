@@ -198,6 +198,18 @@ fn print_summary(
     rows: u64,
     figures_note: &str,
 ) {
+    print_out(&summary_text(s, elapsed, threads, out, rows, figures_note));
+}
+
+/// The run's summary as printed on stdout.
+fn summary_text(
+    s: &RunSummary,
+    elapsed: f64,
+    threads: usize,
+    out: &Path,
+    rows: u64,
+    figures_note: &str,
+) -> String {
     let mut text = String::new();
     let steps_per_s = if elapsed > 0.0 {
         s.steps as f64 / elapsed
@@ -242,9 +254,7 @@ fn print_summary(
     let _ = writeln!(
         text,
         "  collisions     {} ({} pairs, {:.3} pair-seconds inside d_sep)",
-        s.collisions,
-        s.collision_pairs.len(),
-        s.time_in_collision
+        s.collisions, s.collision_pair_count, s.time_in_collision
     );
     let _ = match s.first_conflict_free_time {
         Some(t) => writeln!(
@@ -266,5 +276,32 @@ fn print_summary(
         "  wrote          {}: trajectory.csv ({rows} rows), metrics.json{figures_note}",
         out.display()
     );
-    print_out(&text);
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The summary counts every colliding pair, not the ones metrics.json lists (at most
+    /// `RunSummary::MAX_LISTED`).
+    #[test]
+    fn summary_counts_pairs_beyond_the_listed_ones() {
+        let scenario = Scenario::parse(
+            "duration = 0.1\n[[vehicles]]\nx = 0.0\ny = 0.0\nheading = 0.0\n\
+             [[vehicles]]\nx = 1.0\ny = 0.0\nheading = 3.14159\n",
+            "pair",
+        )
+        .unwrap();
+        let mut world = scenario.world().unwrap();
+        world.run(|_| Ok(())).unwrap();
+        let mut summary = RunSummary::of(&world, "pair");
+        assert_eq!(summary.collision_pair_count, 1);
+        summary.collision_pair_count = RunSummary::MAX_LISTED + 5;
+        let text = summary_text(&summary, 1.0, 1, Path::new("out"), 0, "");
+        assert!(
+            text.contains(&format!("({} pairs,", RunSummary::MAX_LISTED + 5)),
+            "{text}"
+        );
+    }
 }
