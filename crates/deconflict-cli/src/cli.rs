@@ -83,7 +83,8 @@ turn rate; without it a vehicle follows the straight line along its initial head
 Writes into DIR:
   trajectory.csv   t,id,x,y,heading,u,u_desired,gamma_plus,gamma_minus,in_conflict
                    (one row per vehicle per written instant; worlds of more than 512
-                   vehicles with a sensing range list them in spatial order, not by id)
+                   vehicles with a sensing range list them in spatial order, not by id,
+                   re-sorted as they fly, each time the fastest can have crossed R)
   metrics.json     min_separation, collisions, first_conflict_free_time, relapses,
                    per-vehicle metrics, steps, dt, duration, policy, n, ...
   trajectories.svg/.png, controls.svg/.png   (skipped for more than 200 vehicles)

@@ -40,6 +40,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
     }
     let n = world.vehicles().len();
     let plots = !args.no_plots && n <= MAX_PLOTTED_VEHICLES;
+    // Every output below follows ids, so large ranged worlds may re-sort as they fly.
+    world.keep_spatial_order(true);
 
     let out = OutDir::create(&args.out)?;
     let csv_file = out.pending("trajectory.csv")?;

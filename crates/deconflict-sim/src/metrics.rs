@@ -333,6 +333,35 @@ impl Metrics {
         }
     }
 
+    /// Swaps what is kept for the vehicles at positions a and b (the world re-sorting).
+    pub(crate) fn swap_vehicles(&mut self, a: usize, b: usize) {
+        self.per_vehicle.swap(a, b);
+        if !self.cross_track.is_empty() {
+            self.cross_track.swap(a, b);
+        }
+    }
+
+    /// Renumbers the pairs kept across steps after the world moved the vehicle at position
+    /// i to `new_position[i]`, keeping each list's (low, high) order and sortedness.
+    pub(crate) fn renumber_pairs(&mut self, new_position: &[u32]) {
+        let renumber = |(i, j): (u32, u32)| {
+            let (a, b) = (new_position[i as usize], new_position[j as usize]);
+            (a.min(b), a.max(b))
+        };
+        for list in [&mut self.colliding_now, &mut self.entered] {
+            for p in list.iter_mut() {
+                *p = renumber(*p);
+            }
+            list.sort_unstable();
+        }
+        self.entered.dedup();
+        self.compacted = self.entered.len();
+        if let Some(m) = &mut self.min_separation {
+            let (a, b) = renumber((m.pair[0], m.pair[1]));
+            m.pair = [a, b];
+        }
+    }
+
     /// Samples every vehicle's cross-track error (runs where some controller has a path).
     pub(crate) fn observe_cross_track(&mut self, vehicles: &[Vehicle], states: &[VehicleState]) {
         if self.cross_track.is_empty() {

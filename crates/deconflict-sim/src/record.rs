@@ -46,7 +46,8 @@ pub struct Recording {
     pub stride: usize,
     /// Sample times, s.
     pub t: Vec<f64>,
-    /// One series per vehicle, in world order.
+    /// One series per vehicle, in world order (the current one: a world that re-sorts,
+    /// see [`World::keep_spatial_order`], reorders the series with it).
     pub vehicles: Vec<VehicleSeries>,
 }
 
@@ -75,6 +76,21 @@ impl Recording {
             return;
         }
         self.t.push(world.time());
+        let order = world.vehicles();
+        if self.vehicles.iter().zip(order).any(|(s, v)| s.id != v.id) {
+            // The world re-sorted its vehicles: follow the ids.
+            let mut by_id: std::collections::HashMap<u32, VehicleSeries> =
+                self.vehicles.drain(..).map(|s| (s.id, s)).collect();
+            self.vehicles = order
+                .iter()
+                .map(|v| {
+                    by_id.remove(&v.id).unwrap_or_else(|| VehicleSeries {
+                        id: v.id,
+                        ..VehicleSeries::default()
+                    })
+                })
+                .collect();
+        }
         for ((series, state), step) in self
             .vehicles
             .iter_mut()

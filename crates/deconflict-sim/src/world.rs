@@ -92,6 +92,12 @@ pub struct World {
     pair_d_sep: Option<f64>,
     /// Colliding-pair runs of this step: (first vehicle, worker, start, end).
     segments: Vec<(usize, usize, usize, usize)>,
+    /// Restore the spatial order during the run ([`World::keep_spatial_order`]).
+    keep_order: bool,
+    /// Step of the last sort into spatial order (construction: 0).
+    sorted_at: usize,
+    /// How many times the storage order changed during the run.
+    reorders: u64,
 }
 
 /// With a sensing range and more than one work item, vehicles are stored in grid-cell order
@@ -108,11 +114,17 @@ fn spatial_order(mut vehicles: Vec<Vehicle>, range: Option<f64>) -> Vec<Vehicle>
     }
     let mut grid = Grid::new();
     grid.rebuild(vehicles.iter().map(|v| v.start.position), range);
-    // In place, cycle by cycle (no second copy of a million vehicles): position k receives
-    // the vehicle at `order[k]`.
-    const PLACED: u32 = u32::MAX;
     let mut order = grid.order().to_vec();
     drop(grid);
+    permute(&mut order, |a, b| vehicles.swap(a, b));
+    vehicles
+}
+
+/// Applies a permutation in place, cycle by cycle (no second copy of a million vehicles):
+/// afterwards position k holds what was at `order[k]`. `swap(a, b)` must swap positions a
+/// and b of every permuted array. `order` is used up.
+fn permute(order: &mut [u32], mut swap: impl FnMut(usize, usize)) {
+    const PLACED: u32 = u32::MAX;
     for start in 0..order.len() {
         let mut k = start;
         while order[k] != PLACED {
@@ -121,11 +133,10 @@ fn spatial_order(mut vehicles: Vec<Vehicle>, range: Option<f64>) -> Vec<Vehicle>
             if source == start {
                 break;
             }
-            vehicles.swap(k, source);
+            swap(k, source);
             k = source;
         }
     }
-    vehicles
 }
 
 /// Relative speeds below this fraction of the two speeds count as zero in the metrics'
@@ -471,6 +482,9 @@ impl World {
             shared: Vec::new(),
             pair_d_sep,
             segments: Vec::new(),
+            keep_order: false,
+            sorted_at: 0,
+            reorders: 0,
             vehicles,
         };
         world.check_initial_separation();
@@ -570,6 +584,9 @@ impl World {
     /// Computes every vehicle's command from the current snapshot and records the metrics
     /// of this instant.
     pub fn decide(&mut self) -> Result<(), SimError> {
+        if self.sort_due() {
+            self.restore_spatial_order();
+        }
         let n = self.states.len();
         let t = self.time();
         let dt = self.settings.dt;
@@ -682,6 +699,76 @@ impl World {
         self.metrics
             .observe_cross_track(&self.vehicles, &self.states);
         Ok(())
+    }
+
+    /// Keeps the vehicles in spatial order during the run (off by default).
+    ///
+    /// A world with a sensing range and more than 512 vehicles is stored in grid-cell order
+    /// of its start positions, so that a vehicle's neighbours sit near it in memory. As
+    /// vehicles fly, that order decays: at 10⁶ vehicles a step costs about 30 % more once
+    /// they have flown ten cells. With this on, [`World::decide`] re-sorts the vehicles
+    /// (with their metrics) by the cells of their current positions whenever the fastest of
+    /// them can have crossed a cell (R / (v_max Δt) steps) since the last sort.
+    ///
+    /// A re-sort changes which position in [`World::vehicles`], [`World::states`] and
+    /// [`World::steps`] holds which vehicle (ids do not change, and
+    /// [`World::reorders`] counts the re-sorts), so turn it on only where nothing keeps
+    /// per-position state across steps: [`Recording`](crate::Recording) and
+    /// [`TrajectoryCsv`](crate::TrajectoryCsv) follow ids and may. Each vehicle's result
+    /// does not depend on where it is stored, except through ties broken by position (the
+    /// closest pair among equally close ones, cone edges at exactly equal directions).
+    /// Smaller worlds and all-to-all sensing are never re-sorted.
+    pub fn keep_spatial_order(&mut self, on: bool) {
+        self.keep_order = on;
+    }
+
+    /// How many times the storage order changed during the run (see
+    /// [`World::keep_spatial_order`]).
+    pub fn reorders(&self) -> u64 {
+        self.reorders
+    }
+
+    /// Steps between re-sorts: the time the fastest vehicle needs to cross one cell of side
+    /// R. `None` where the world is never re-sorted.
+    fn sort_interval(&self) -> Option<usize> {
+        let range = self.settings.sensing_range?;
+        if !self.keep_order || self.states.len() <= CHUNK {
+            return None;
+        }
+        let fastest = self.states.iter().map(|s| s.speed).fold(0.0, f64::max);
+        let steps = range / (fastest * self.settings.dt);
+        // No motion (steps = ∞) never needs a re-sort; `as` saturates huge values.
+        steps.is_finite().then(|| (steps as usize).max(1))
+    }
+
+    fn sort_due(&self) -> bool {
+        self.sort_interval()
+            .is_some_and(|every| self.step_index >= self.sorted_at + every)
+    }
+
+    /// Re-sorts the vehicles by the grid cells of their current positions, with everything
+    /// that is kept per vehicle or per pair of positions across steps (states, metrics).
+    /// The step buffers, heading vectors and the grid are rebuilt by the step anyway.
+    fn restore_spatial_order(&mut self) {
+        let Some(range) = self.settings.sensing_range else {
+            return;
+        };
+        self.grid.rebuild_states(&self.states, range);
+        let mut order = self.grid.order().to_vec();
+        let mut new_position = vec![0u32; order.len()];
+        for (k, &old) in order.iter().enumerate() {
+            new_position[old as usize] = k as u32;
+        }
+        let (vehicles, states) = (&mut self.vehicles, &mut self.states);
+        let metrics = &mut self.metrics;
+        permute(&mut order, |a, b| {
+            vehicles.swap(a, b);
+            states.swap(a, b);
+            metrics.swap_vehicles(a, b);
+        });
+        metrics.renumber_pairs(&new_position);
+        self.sorted_at = self.step_index;
+        self.reorders += 1;
     }
 
     /// Flies every vehicle's command for Δt (exact arcs) and advances the clock.

@@ -1,6 +1,6 @@
 //! Same input, same bits: across runs, thread counts and neighbour search modes.
 
-use deconflict_sim::Scenario;
+use deconflict_sim::{Grid, Recording, Scenario, VehicleMetrics};
 
 use crate::common::{scenario, trace};
 
@@ -53,4 +53,132 @@ fn limited_sensing_changes_the_run_but_stays_defined() {
         "a 6-unit range should change who reacts to whom"
     );
     assert!(short.iter().all(|r| f64::from_bits(r[1]).is_finite()));
+}
+
+/// 1600 vehicles at Δt = 1 s: the fastest crosses a 10-unit cell in 10 steps, so a
+/// re-sorting world re-sorts every 10 steps.
+fn drifting_crowd() -> Scenario {
+    let mut s = crowd();
+    s.settings.dt = 1.0;
+    s.settings.duration = 35.0;
+    s
+}
+
+/// A run flown with and without re-sorting, compared by id: trajectories, commands and
+/// every metric must agree bit for bit (no tie is broken by position in this crowd).
+#[test]
+fn re_sorting_during_a_run_changes_no_vehicle_and_no_metric() {
+    let s = drifting_crowd();
+    let run = |keep: bool| {
+        let mut world = s.world().unwrap();
+        world.keep_spatial_order(keep);
+        let mut recording = Recording::new(&world, 5);
+        let mut frames = Vec::new();
+        world
+            .run(|w| {
+                recording.observe(w);
+                let mut frame: Vec<_> = w
+                    .vehicles()
+                    .iter()
+                    .zip(w.states().iter().zip(w.steps()))
+                    .map(|(v, (s, step))| (v.id, *s, step.command))
+                    .collect();
+                frame.sort_unstable_by_key(|r| r.0);
+                frames.push(frame);
+                Ok(())
+            })
+            .unwrap();
+        recording.vehicles.sort_by_key(|v| v.id);
+        (world, frames, recording)
+    };
+    let (stored, stored_frames, stored_recording) = run(false);
+    let (sorted, sorted_frames, sorted_recording) = run(true);
+    assert_eq!(stored.reorders(), 0);
+    assert_eq!(sorted.reorders(), 3, "one re-sort every 10 steps of 35");
+    assert!(
+        stored_frames == sorted_frames,
+        "trajectories or commands differ"
+    );
+    assert!(
+        stored_recording == sorted_recording,
+        "the recording lost track of ids"
+    );
+    let (a, b) = (stored.metrics(), sorted.metrics());
+    assert!(
+        a.collisions().events > 0,
+        "the crowd should collide: {:?}",
+        a.collisions()
+    );
+    // Pairs are listed in storage order, as (lower, higher) position: compare them as sets
+    // of id pairs.
+    let pair_set = |pairs: &[[u32; 2]]| {
+        let mut v: Vec<_> = pairs
+            .iter()
+            .map(|p| (p[0].min(p[1]), p[0].max(p[1])))
+            .collect();
+        v.sort_unstable();
+        v
+    };
+    let (ca, cb) = (a.collisions(), b.collisions());
+    assert_eq!(pair_set(&ca.pairs), pair_set(&cb.pairs));
+    assert_eq!(ca.events, cb.events);
+    assert_eq!(ca.time_inside.to_bits(), cb.time_inside.to_bits());
+    let (ma, mb) = (a.min_separation().unwrap(), b.min_separation().unwrap());
+    assert_eq!(ma.distance.to_bits(), mb.distance.to_bits());
+    assert_eq!(ma.time.to_bits(), mb.time.to_bits());
+    assert_eq!(pair_set(&[ma.pair]), pair_set(&[mb.pair]));
+    assert_eq!(a.first_conflict_free_time(), b.first_conflict_free_time());
+    assert_eq!(a.relapses(), b.relapses());
+    let by_id = |m: &[VehicleMetrics]| {
+        let mut v = m.to_vec();
+        v.sort_by_key(|m| m.id);
+        v
+    };
+    assert_eq!(by_id(a.vehicles()), by_id(b.vehicles()));
+}
+
+/// Right after each re-sort the vehicles are stored in the grid-cell order of their current
+/// positions; the result does not depend on the thread count.
+#[test]
+fn re_sorting_restores_cell_order_for_any_thread_count() {
+    let s = drifting_crowd();
+    let range = s.settings.sensing_range.unwrap();
+    let mut reference = None;
+    for threads in [1, 2, 4] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut world = s.world().unwrap();
+        world.keep_spatial_order(true);
+        let (mut seen, mut checked) = (0, 0);
+        let mut grid = Grid::new();
+        pool.install(|| {
+            world.run(|w| {
+                if w.reorders() != seen {
+                    seen = w.reorders();
+                    grid.rebuild(w.states().iter().map(|s| s.position), range);
+                    let identity = grid
+                        .order()
+                        .iter()
+                        .enumerate()
+                        .all(|(k, &i)| k == i as usize);
+                    assert!(identity, "not in cell order after re-sort {seen}");
+                    checked += 1;
+                }
+                Ok(())
+            })
+        })
+        .unwrap();
+        assert_eq!(checked, 3);
+        let got = trace(&mut {
+            let mut w = s.world().unwrap();
+            w.keep_spatial_order(true);
+            w
+        });
+        match &reference {
+            None => reference = Some(got),
+            Some(r) => assert!(*r == got, "{threads} threads differ"),
+        }
+    }
 }
