@@ -26,6 +26,9 @@ pub struct ControlCost {
     pub orca_ns_per_vehicle: f64,
     /// ORCA time / deconflict time.
     pub orca_over_deconflict: f64,
+    /// Share of the lists whose own heading is inside a united cone (the law's costlier
+    /// case: the union is grown and two `atan2` are evaluated).
+    pub in_conflict_fraction: f64,
 }
 
 /// Cost of one full step (neighbour search + control + integration + metrics).
@@ -82,42 +85,72 @@ pub fn neighbour_lists(k: usize, cases: usize, seed: u64) -> Vec<(VehicleState, 
         .collect()
 }
 
-/// Times both methods on the same lists; `rounds` passes over `cases` distinct lists (use
-/// thousands: see `run_report`).
+/// Times both methods on the same lists: `rounds` passes over `cases` distinct lists (use
+/// thousands: see `run_report`), each pass timing both methods back to back, in alternating
+/// order, so that a change in the machine's speed during the run (a shared VM) moves both
+/// alike. Reports the median pass of each.
 pub fn control_cost(k: usize, cases: usize, rounds: usize) -> ControlCost {
     let lists = neighbour_lists(k, cases, 0xC0FFEE);
     let mut controller = Controller::new(Params::default()).expect("default params are valid");
     let orca = Orca::default();
     let mut agents = Vec::new();
+    let in_conflict = lists
+        .iter()
+        .filter(|(own, s)| {
+            controller
+                .decide_neighbours(own, 0.1, s)
+                .is_ok_and(|d| d.in_conflict())
+        })
+        .count();
     let mut sink = 0.0;
-    let mut time = |f: &mut dyn FnMut(&VehicleState, &[Neighbour]) -> f64| {
-        // One warm-up pass, then the timed passes.
-        for (own, s) in &lists {
-            sink += f(own, s);
-        }
-        let start = Instant::now();
-        for _ in 0..rounds {
-            for (own, s) in &lists {
-                sink += f(own, s);
-            }
-        }
-        start.elapsed().as_secs_f64() * 1e9 / (rounds * cases) as f64
-    };
-    let deconflict = time(&mut |own, s| {
+    let mut law = |own: &VehicleState, s: &[Neighbour]| {
         controller
             .decide_neighbours(own, 0.1, s)
             .map_or(0.0, |d| d.u)
-    });
-    let orca_ns = time(&mut |own, s| {
+    };
+    let mut orca = |own: &VehicleState, s: &[Neighbour]| {
         let pref = own.velocity();
         orca.avoiding_velocity(&mut agents, own, pref, s, 0.01).x
-    });
+    };
+    let mut pass = |f: &mut dyn FnMut(&VehicleState, &[Neighbour]) -> f64| {
+        let start = Instant::now();
+        for (own, s) in &lists {
+            sink += f(own, s);
+        }
+        start.elapsed().as_secs_f64() * 1e9 / cases as f64
+    };
+    // One warm-up pass each, then the timed ones.
+    pass(&mut law);
+    pass(&mut orca);
+    let (mut law_ns, mut orca_ns) = (Vec::new(), Vec::new());
+    for round in 0..rounds.max(1) {
+        if round % 2 == 0 {
+            law_ns.push(pass(&mut law));
+            orca_ns.push(pass(&mut orca));
+        } else {
+            orca_ns.push(pass(&mut orca));
+            law_ns.push(pass(&mut law));
+        }
+    }
     std::hint::black_box(sink);
+    let (deconflict, orca) = (median(&mut law_ns), median(&mut orca_ns));
     ControlCost {
         k,
         deconflict_ns_per_vehicle: deconflict,
-        orca_ns_per_vehicle: orca_ns,
-        orca_over_deconflict: orca_ns / deconflict,
+        orca_ns_per_vehicle: orca,
+        orca_over_deconflict: orca / deconflict,
+        in_conflict_fraction: in_conflict as f64 / cases.max(1) as f64,
+    }
+}
+
+/// Median of a non-empty list (the mean of the middle two for an even count).
+fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let mid = values.len() / 2;
+    if values.len() % 2 == 0 {
+        0.5 * (values[mid - 1] + values[mid])
+    } else {
+        values[mid]
     }
 }
 
