@@ -1,8 +1,9 @@
 //! How the step cost drifts over a long run, with and without re-sorting:
 //! `locality N DT STEPS [THREADS]` flies the bench's scale scenario (N vehicles, about 10
-//! within R = 10, speed 1) for 100 simulated seconds at time step DT, twice: as stored at
-//! the start, then with `World::keep_spatial_order`. Every 10 simulated seconds it prints
-//! the median of STEPS timed steps.
+//! within R = 10, speed 1) for 110 simulated seconds at time step DT, twice, in turns of
+//! 10 simulated seconds: as stored at the start, and with `World::keep_spatial_order`.
+//! For every 10 s it prints the median of the last STEPS steps, and the re-sorting world's
+//! first step of those 10 s (where it re-sorts, when 10 s is its interval).
 use std::time::Instant;
 
 use deconflict_sim::Scenario;
@@ -23,14 +24,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     let per_block = ((10.0 / dt).round() as usize).max(timed);
     println!("n = {n}, dt = {dt} s, {threads} threads: median of {timed} steps, s");
-    println!("{:>6}  {:>10}  {:>10}", "t, s", "as stored", "re-sorted");
-    let mut columns = Vec::new();
+    println!(
+        "{:>6}  {:>10}  {:>10}  {:>22}",
+        "t, s", "as stored", "re-sorted", "re-sorted, first step"
+    );
+    // Both worlds fly block by block in turn, so that a change in the machine's speed (a
+    // shared VM) shows in both columns alike.
+    let mut worlds = Vec::new();
     for keep in [false, true] {
         let mut world = Scenario::parse(&text, "locality")?.world()?;
         world.keep_spatial_order(keep);
-        let mut medians = Vec::new();
-        pool.install(|| -> Result<(), deconflict_sim::SimError> {
-            for _ in 0..=10 {
+        worlds.push(world);
+    }
+    let mut columns = [Vec::new(), Vec::new()];
+    pool.install(|| -> Result<(), deconflict_sim::SimError> {
+        for _ in 0..=10 {
+            for (world, column) in worlds.iter_mut().zip(columns.iter_mut()) {
                 let mut times = Vec::with_capacity(per_block);
                 for _ in 0..per_block {
                     let start = Instant::now();
@@ -38,17 +47,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     world.integrate();
                     times.push(start.elapsed().as_secs_f64());
                 }
-                // The timed steps are the last of the block; the others fly it on.
+                // The timed steps are the last of the block; the others fly it on. The first
+                // is where a re-sorting world re-sorts.
+                let first = times[0];
                 let mut last = times.split_off(per_block - timed);
                 last.sort_by(f64::total_cmp);
-                medians.push(last[timed / 2]);
+                column.push((last[timed / 2], first));
             }
-            Ok(())
-        })?;
-        columns.push(medians);
-    }
-    for (k, (a, b)) in columns[0].iter().zip(&columns[1]).enumerate() {
-        println!("{:>6}  {a:>10.4}  {b:>10.4}", 10 * (k + 1));
+        }
+        Ok(())
+    })?;
+    for (k, (&(a, _), &(b, first))) in columns[0].iter().zip(&columns[1]).enumerate() {
+        println!("{:>6}  {a:>10.4}  {b:>10.4}  {first:>22.4}", 10 * (k + 1));
     }
     Ok(())
 }

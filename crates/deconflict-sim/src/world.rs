@@ -96,6 +96,8 @@ pub struct World {
     keep_order: bool,
     /// Step of the last sort into spatial order (construction: 0).
     sorted_at: usize,
+    /// The largest speed (speeds are constant).
+    fastest: f64,
     /// How many times the storage order changed during the run.
     reorders: u64,
 }
@@ -484,6 +486,7 @@ impl World {
             segments: Vec::new(),
             keep_order: false,
             sorted_at: 0,
+            fastest: vehicles.iter().map(|v| v.start.speed).fold(0.0, f64::max),
             reorders: 0,
             vehicles,
         };
@@ -735,8 +738,7 @@ impl World {
         if !self.keep_order || self.states.len() <= CHUNK {
             return None;
         }
-        let fastest = self.states.iter().map(|s| s.speed).fold(0.0, f64::max);
-        let steps = range / (fastest * self.settings.dt);
+        let steps = range / (self.fastest * self.settings.dt);
         // No motion (steps = ∞) never needs a re-sort; `as` saturates huge values.
         steps.is_finite().then(|| (steps as usize).max(1))
     }
