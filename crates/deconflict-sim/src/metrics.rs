@@ -28,7 +28,7 @@ pub struct PairObservation {
 pub struct MinSeparation {
     /// Distance between centres, units.
     pub distance: f64,
-    /// The two vehicle ids.
+    /// The two vehicle ids, lower first.
     pub pair: [u32; 2],
     /// When, s.
     pub time: f64,
@@ -37,7 +37,8 @@ pub struct MinSeparation {
 /// Collision accounting (Definition 1 with the pair's separation).
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Collisions {
-    /// Distinct pairs that were ever closer than their separation (vehicle ids).
+    /// Distinct pairs that were ever closer than their separation: vehicle ids, lower first,
+    /// in increasing order (whatever order the world stores its vehicles in).
     pub pairs: Vec<[u32; 2]>,
     /// Number of entries into collision (a pair entering twice counts twice).
     pub events: usize,
@@ -385,18 +386,20 @@ impl Metrics {
 
     pub(crate) fn finish(&mut self, vehicles: &[Vehicle], states: &[VehicleState]) {
         let t = self.flown_time;
-        let ids = |i: u32| vehicles[i as usize].id;
+        // Pairs by id, lower first, so that outputs do not depend on the storage order (which
+        // spatial sorting changes).
+        let ids = |(i, j): (u32, u32)| {
+            let (a, b) = (vehicles[i as usize].id, vehicles[j as usize].id);
+            [a.min(b), a.max(b)]
+        };
         if let Some(m) = &mut self.min_separation {
-            m.pair = [ids(m.pair[0]), ids(m.pair[1])];
+            m.pair = ids((m.pair[0], m.pair[1]));
         }
         self.entered.sort_unstable();
         self.entered.dedup();
         self.compacted = self.entered.len();
-        self.collisions.pairs = self
-            .entered
-            .iter()
-            .map(|&(a, b)| [ids(a), ids(b)])
-            .collect();
+        self.collisions.pairs = self.entered.iter().map(|&p| ids(p)).collect();
+        self.collisions.pairs.sort_unstable();
         let sums = DtSums::new(
             self.dt,
             self.per_vehicle

@@ -109,24 +109,8 @@ fn re_sorting_during_a_run_changes_no_vehicle_and_no_metric() {
         "the crowd should collide: {:?}",
         a.collisions()
     );
-    // Pairs are listed in storage order, as (lower, higher) position: compare them as sets
-    // of id pairs.
-    let pair_set = |pairs: &[[u32; 2]]| {
-        let mut v: Vec<_> = pairs
-            .iter()
-            .map(|p| (p[0].min(p[1]), p[0].max(p[1])))
-            .collect();
-        v.sort_unstable();
-        v
-    };
-    let (ca, cb) = (a.collisions(), b.collisions());
-    assert_eq!(pair_set(&ca.pairs), pair_set(&cb.pairs));
-    assert_eq!(ca.events, cb.events);
-    assert_eq!(ca.time_inside.to_bits(), cb.time_inside.to_bits());
-    let (ma, mb) = (a.min_separation().unwrap(), b.min_separation().unwrap());
-    assert_eq!(ma.distance.to_bits(), mb.distance.to_bits());
-    assert_eq!(ma.time.to_bits(), mb.time.to_bits());
-    assert_eq!(pair_set(&[ma.pair]), pair_set(&[mb.pair]));
+    assert_eq!(a.collisions(), b.collisions());
+    assert_eq!(a.min_separation(), b.min_separation());
     assert_eq!(a.first_conflict_free_time(), b.first_conflict_free_time());
     assert_eq!(a.relapses(), b.relapses());
     let by_id = |m: &[VehicleMetrics]| {
