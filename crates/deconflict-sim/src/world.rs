@@ -66,6 +66,11 @@ pub struct VehicleStep {
 }
 
 /// A running simulation.
+///
+/// Vehicles are identified by id; positions in [`World::vehicles`], [`World::states`] and
+/// [`World::steps`] are storage order, which for large worlds with a sensing range is
+/// spatial: sorted by grid cell at construction, and again as they fly with
+/// [`World::keep_spatial_order`].
 #[derive(Debug)]
 pub struct World {
     settings: Settings,
@@ -745,7 +750,7 @@ impl World {
 
     fn sort_due(&self) -> bool {
         self.sort_interval()
-            .is_some_and(|every| self.step_index >= self.sorted_at + every)
+            .is_some_and(|every| self.step_index >= self.sorted_at.saturating_add(every))
     }
 
     /// Re-sorts the vehicles by the grid cells of their current positions, with everything
