@@ -63,7 +63,7 @@ use std::sync::Arc;
 
 use deconflict::{Error, Neighbour, Vec2, VehicleState};
 
-use crate::policy::{Avoidance, Command, Deconflict, Scratch};
+use crate::policy::{Avoidance, Command, Deconflict, Scratch, Sensing};
 
 /// One linear constraint a u ≤ b on the turn rate.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -270,18 +270,18 @@ impl Cbf {
     }
 
     /// The filtered turn rate for `own` (the QP of the module docs).
-    pub fn filter(
+    pub fn filter<'a>(
         &self,
         own: &VehicleState,
         u_desired: f64,
         u_max: f64,
-        sensed: &[Neighbour],
+        sensed: impl IntoIterator<Item = &'a Neighbour>,
     ) -> TurnQp {
         let own_dir = Vec2::from_angle(own.heading);
         CONSTRAINTS.with(|buf| {
             let mut buf = buf.borrow_mut();
             buf.clear();
-            buf.extend(sensed.iter().map(|n| {
+            buf.extend(sensed.into_iter().map(|n| {
                 barrier_constraint(own, own_dir, n, self.lookahead, self.gamma, self.share)
             }));
             // Constraints satisfied on the whole box never bind, feasible or not.
@@ -304,10 +304,22 @@ impl Avoidance for Cbf {
         sensed: &[Neighbour],
         dt: f64,
     ) -> Result<Command, Error> {
+        self.command_sensing(scratch, own, u_desired, Sensing::list(own, sensed), dt)
+    }
+
+    /// Reads a shared list in place (no copy per vehicle), as the paper's law does.
+    fn command_sensing(
+        &self,
+        scratch: &mut Scratch,
+        own: &VehicleState,
+        u_desired: f64,
+        sensing: Sensing<'_>,
+        dt: f64,
+    ) -> Result<Command, Error> {
         // The paper's law validates the inputs and supplies the γ diagnostics.
-        let mut c = Deconflict.command(scratch, own, u_desired, sensed, dt)?;
+        let mut c = Deconflict.command_sensing(scratch, own, u_desired, sensing, dt)?;
         let u_max = scratch.controller.params().u_max;
-        let qp = self.filter(own, u_desired, u_max, sensed);
+        let qp = self.filter(own, u_desired, u_max, sensing.others());
         if !qp.feasible {
             self.failures.fetch_add(1, Ordering::Relaxed);
         }

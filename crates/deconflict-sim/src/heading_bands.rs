@@ -22,7 +22,7 @@
 
 use deconflict::{Error, Neighbour, Situation, Turn, VehicleState};
 
-use crate::policy::{command_of, Avoidance, Command, Scratch};
+use crate::policy::{command_of, Avoidance, Command, Scratch, Sensing};
 
 /// Heading bands, turn at u_max to the nearest conflict-free heading (module docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -39,11 +39,27 @@ impl Avoidance for HeadingBands {
         own: &VehicleState,
         u_desired: f64,
         sensed: &[Neighbour],
+        dt: f64,
+    ) -> Result<Command, Error> {
+        self.command_sensing(scratch, own, u_desired, Sensing::list(own, sensed), dt)
+    }
+
+    /// Reads a shared list in place (no copy per vehicle), as the paper's law does.
+    fn command_sensing(
+        &self,
+        scratch: &mut Scratch,
+        own: &VehicleState,
+        u_desired: f64,
+        sensing: Sensing<'_>,
         _dt: f64,
     ) -> Result<Command, Error> {
-        let d = scratch
-            .controller
-            .decide_neighbours(own, u_desired, sensed)?;
+        let d = scratch.controller.decide_prepared(
+            own,
+            sensing.own_direction,
+            u_desired,
+            sensing.neighbours,
+            sensing.skip,
+        )?;
         let u_max = scratch.controller.params().u_max;
         let u_d = u_desired.clamp(-u_max, u_max);
         let u = match d.gammas.situation {

@@ -22,7 +22,7 @@ use std::borrow::Cow;
 use deconflict::{wrap_to_pi, Error, Neighbour, Vec2, VehicleState};
 use dodgy_2d::{Agent, AvoidanceOptions};
 
-use crate::policy::{Avoidance, Command, Deconflict, Scratch};
+use crate::policy::{Avoidance, Command, Deconflict, Scratch, Sensing};
 
 /// ORCA policy parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,12 +46,12 @@ impl Default for Orca {
 impl Orca {
     /// The new velocity ORCA picks for `own` (relative frame: own at the origin).
     /// `agents` is a reusable buffer (owned entries, so no allocation per call).
-    pub fn avoiding_velocity(
+    pub fn avoiding_velocity<'a>(
         &self,
         agents: &mut Vec<Cow<'static, Agent>>,
         own: &VehicleState,
         preferred: Vec2,
-        sensed: &[Neighbour],
+        sensed: impl IntoIterator<Item = &'a Neighbour>,
         dt: f64,
     ) -> Vec2 {
         agents.clear();
@@ -113,12 +113,25 @@ impl Avoidance for Orca {
         sensed: &[Neighbour],
         dt: f64,
     ) -> Result<Command, Error> {
+        self.command_sensing(scratch, own, u_desired, Sensing::list(own, sensed), dt)
+    }
+
+    /// Reads a shared list in place (no copy per vehicle), as the paper's law does.
+    fn command_sensing(
+        &self,
+        scratch: &mut Scratch,
+        own: &VehicleState,
+        u_desired: f64,
+        sensing: Sensing<'_>,
+        dt: f64,
+    ) -> Result<Command, Error> {
         // The paper's law supplies the γ diagnostics and the validation of inputs.
-        let mut c = Deconflict.command(scratch, own, u_desired, sensed, dt)?;
+        let mut c = Deconflict.command_sensing(scratch, own, u_desired, sensing, dt)?;
         let u_max = scratch.controller.params().u_max;
         let u_d = u_desired.clamp(-u_max, u_max);
         let preferred = Vec2::from_angle(own.heading + u_d / self.heading_gain) * own.speed;
-        let v_new = self.avoiding_velocity(&mut scratch.agents, own, preferred, sensed, dt);
+        let v_new =
+            self.avoiding_velocity(&mut scratch.agents, own, preferred, sensing.others(), dt);
         c.u_desired = u_d;
         c.u = if v_new.length() < 1e-6 * own.speed.max(1e-12) {
             u_d

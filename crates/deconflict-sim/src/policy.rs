@@ -55,6 +55,16 @@ pub struct Sensing<'a> {
 }
 
 impl<'a> Sensing<'a> {
+    /// The sensed vehicles without the own entry, in list order.
+    pub fn others(&self) -> impl Iterator<Item = &'a Neighbour> + Clone + 'a {
+        let skip = self.skip;
+        self.neighbours
+            .iter()
+            .enumerate()
+            .filter(move |&(j, _)| Some(j) != skip)
+            .map(|(_, n)| n)
+    }
+
     /// A vehicle's own list of what it senses (nothing to skip).
     pub fn list(own: &VehicleState, neighbours: &'a [Neighbour]) -> Self {
         Sensing {
@@ -98,13 +108,9 @@ pub trait Avoidance: Send + Sync + core::fmt::Debug {
         };
         let mut list = core::mem::take(&mut scratch.neighbours);
         list.clear();
-        list.extend(
-            sensing
-                .neighbours
-                .iter()
-                .enumerate()
-                .filter(|&(j, _)| j != skip)
-                .map(|(_, n)| *n),
+        list.extend(sensing.others().copied());
+        debug_assert!(
+            skip >= sensing.neighbours.len() || list.len() + 1 == sensing.neighbours.len()
         );
         let command = self.command(scratch, own, u_desired, &list, dt);
         scratch.neighbours = list;
