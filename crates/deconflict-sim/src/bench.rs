@@ -26,6 +26,9 @@ pub struct ControlCost {
     pub orca_ns_per_vehicle: f64,
     /// ORCA time / deconflict time.
     pub orca_over_deconflict: f64,
+    /// The law as the simulator calls it, with the own heading vector already computed
+    /// (`Controller::decide_prepared`: no `sin_cos` in the call), ns per vehicle.
+    pub deconflict_prepared_ns_per_vehicle: f64,
     /// Share of the lists whose own heading is inside a united cone (the law's costlier
     /// case: the union is grown and two `atan2` are evaluated).
     pub in_conflict_fraction: f64,
@@ -86,8 +89,8 @@ pub fn neighbour_lists(k: usize, cases: usize, seed: u64) -> Vec<(VehicleState, 
 }
 
 /// Times both methods on the same lists: `rounds` passes over `cases` distinct lists (use
-/// thousands: see `run_report`), each pass timing both methods back to back, in alternating
-/// order, so that a change in the machine's speed during the run (a shared VM) moves both
+/// thousands: see `run_report`), each pass timing the law (called with a state, and as the
+/// simulator calls it) and ORCA back to back, in alternating order, so that a change in the machine's speed during the run (a shared VM) moves both
 /// alike. Reports the median pass of each.
 pub fn control_cost(k: usize, cases: usize, rounds: usize) -> ControlCost {
     let lists = neighbour_lists(k, cases, 0xC0FFEE);
@@ -102,33 +105,49 @@ pub fn control_cost(k: usize, cases: usize, rounds: usize) -> ControlCost {
                 .is_ok_and(|d| d.in_conflict())
         })
         .count();
+    let directions: Vec<Vec2> = lists
+        .iter()
+        .map(|(own, _)| Vec2::from_angle(own.heading))
+        .collect();
+    let mut prepared = controller.clone();
     let mut sink = 0.0;
-    let mut law = |own: &VehicleState, s: &[Neighbour]| {
+    let mut law = |i: usize| {
+        let (own, s) = &lists[i];
         controller
             .decide_neighbours(own, 0.1, s)
             .map_or(0.0, |d| d.u)
     };
-    let mut orca = |own: &VehicleState, s: &[Neighbour]| {
+    let mut law_prepared = |i: usize| {
+        let (own, s) = &lists[i];
+        prepared
+            .decide_prepared(own, directions[i], 0.1, s, None)
+            .map_or(0.0, |d| d.u)
+    };
+    let mut orca = |i: usize| {
+        let (own, s) = &lists[i];
         let pref = own.velocity();
         orca.avoiding_velocity(&mut agents, own, pref, s, 0.01).x
     };
-    let mut pass = |f: &mut dyn FnMut(&VehicleState, &[Neighbour]) -> f64| {
+    let mut pass = |f: &mut dyn FnMut(usize) -> f64| {
         let start = Instant::now();
-        for (own, s) in &lists {
-            sink += f(own, s);
+        for i in 0..lists.len() {
+            sink += f(i);
         }
         start.elapsed().as_secs_f64() * 1e9 / cases as f64
     };
     // One warm-up pass each, then the timed ones.
     pass(&mut law);
+    pass(&mut law_prepared);
     pass(&mut orca);
-    let (mut law_ns, mut orca_ns) = (Vec::new(), Vec::new());
+    let (mut law_ns, mut prepared_ns, mut orca_ns) = (Vec::new(), Vec::new(), Vec::new());
     for round in 0..rounds.max(1) {
         if round % 2 == 0 {
             law_ns.push(pass(&mut law));
+            prepared_ns.push(pass(&mut law_prepared));
             orca_ns.push(pass(&mut orca));
         } else {
             orca_ns.push(pass(&mut orca));
+            prepared_ns.push(pass(&mut law_prepared));
             law_ns.push(pass(&mut law));
         }
     }
@@ -139,6 +158,7 @@ pub fn control_cost(k: usize, cases: usize, rounds: usize) -> ControlCost {
         deconflict_ns_per_vehicle: deconflict,
         orca_ns_per_vehicle: orca,
         orca_over_deconflict: orca / deconflict,
+        deconflict_prepared_ns_per_vehicle: median(&mut prepared_ns),
         in_conflict_fraction: in_conflict as f64 / cases.max(1) as f64,
     }
 }
