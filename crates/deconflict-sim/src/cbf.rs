@@ -296,17 +296,6 @@ impl Avoidance for Cbf {
         "cbf"
     }
 
-    fn command(
-        &self,
-        scratch: &mut Scratch,
-        own: &VehicleState,
-        u_desired: f64,
-        sensed: &[Neighbour],
-        dt: f64,
-    ) -> Result<Command, Error> {
-        self.command_sensing(scratch, own, u_desired, Sensing::list(own, sensed), dt)
-    }
-
     /// Reads a shared list in place (no copy per vehicle), as the paper's law does.
     fn command_sensing(
         &self,

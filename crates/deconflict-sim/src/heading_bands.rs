@@ -20,9 +20,9 @@
 //! That of [`deconflict::Controller::decide_neighbours`]: O(k) for k neighbours in the common
 //! case, O(k log k) at worst.
 
-use deconflict::{Error, Neighbour, Situation, Turn, VehicleState};
+use deconflict::{Error, Situation, Turn, VehicleState};
 
-use crate::policy::{command_of, Avoidance, Command, Scratch, Sensing};
+use crate::policy::{command_of, decide_sensing, Avoidance, Command, Scratch, Sensing};
 
 /// Heading bands, turn at u_max to the nearest conflict-free heading (module docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -31,17 +31,6 @@ pub struct HeadingBands;
 impl Avoidance for HeadingBands {
     fn name(&self) -> &'static str {
         "bands"
-    }
-
-    fn command(
-        &self,
-        scratch: &mut Scratch,
-        own: &VehicleState,
-        u_desired: f64,
-        sensed: &[Neighbour],
-        dt: f64,
-    ) -> Result<Command, Error> {
-        self.command_sensing(scratch, own, u_desired, Sensing::list(own, sensed), dt)
     }
 
     /// Reads a shared list in place (no copy per vehicle), as the paper's law does.
@@ -53,13 +42,7 @@ impl Avoidance for HeadingBands {
         sensing: Sensing<'_>,
         _dt: f64,
     ) -> Result<Command, Error> {
-        let d = scratch.controller.decide_prepared(
-            own,
-            sensing.own_direction,
-            u_desired,
-            sensing.neighbours,
-            sensing.skip,
-        )?;
+        let d = decide_sensing(scratch, own, u_desired, sensing)?;
         let u_max = scratch.controller.params().u_max;
         let u_d = u_desired.clamp(-u_max, u_max);
         let u = match d.gammas.situation {

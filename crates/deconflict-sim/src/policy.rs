@@ -27,8 +27,6 @@ pub struct Scratch {
     pub controller: Controller,
     /// Buffer for ORCA's neighbour list.
     pub agents: Vec<std::borrow::Cow<'static, dodgy_2d::Agent>>,
-    /// Buffer for a shared list without the own entry (see [`Avoidance::command_sensing`]).
-    pub neighbours: Vec<Neighbour>,
 }
 
 impl Scratch {
@@ -37,7 +35,6 @@ impl Scratch {
         Ok(Scratch {
             controller: Controller::new(params)?,
             agents: Vec::new(),
-            neighbours: Vec::new(),
         })
     }
 }
@@ -80,21 +77,11 @@ pub trait Avoidance: Send + Sync + core::fmt::Debug {
     /// Short name for reports, e.g. "deconflict".
     fn name(&self) -> &'static str;
 
-    /// The command for `own` given its unsaturated desired turn rate and what it senses.
-    /// Must depend only on its arguments (decentralized, deterministic).
-    fn command(
-        &self,
-        scratch: &mut Scratch,
-        own: &VehicleState,
-        u_desired: f64,
-        sensed: &[Neighbour],
-        dt: f64,
-    ) -> Result<Command, Error>;
-
-    /// [`Avoidance::command`] on what the world senses for `own`, which may be a shared list
-    /// with the own entry in it. The default copies the list without that entry into
-    /// `scratch` and calls `command`; a policy that can read the shared list directly
-    /// overrides this. Both must give the same command.
+    /// The command for `own` given its unsaturated desired turn rate and what the world
+    /// senses for it: its own list, or a list shared by all vehicles with the own entry in it
+    /// (all-to-all sensing; [`Sensing::others`] leaves that entry out). Must depend only on
+    /// its arguments (decentralized, deterministic), and give the same command for a shared
+    /// list as for the same list without the own entry.
     fn command_sensing(
         &self,
         scratch: &mut Scratch,
@@ -102,19 +89,18 @@ pub trait Avoidance: Send + Sync + core::fmt::Debug {
         u_desired: f64,
         sensing: Sensing<'_>,
         dt: f64,
+    ) -> Result<Command, Error>;
+
+    /// [`Avoidance::command_sensing`] on a list of the sensed vehicles alone.
+    fn command(
+        &self,
+        scratch: &mut Scratch,
+        own: &VehicleState,
+        u_desired: f64,
+        sensed: &[Neighbour],
+        dt: f64,
     ) -> Result<Command, Error> {
-        let Some(skip) = sensing.skip else {
-            return self.command(scratch, own, u_desired, sensing.neighbours, dt);
-        };
-        let mut list = core::mem::take(&mut scratch.neighbours);
-        list.clear();
-        list.extend(sensing.others().copied());
-        debug_assert!(
-            skip >= sensing.neighbours.len() || list.len() + 1 == sensing.neighbours.len()
-        );
-        let command = self.command(scratch, own, u_desired, &list, dt);
-        scratch.neighbours = list;
-        command
+        self.command_sensing(scratch, own, u_desired, Sensing::list(own, sensed), dt)
     }
 }
 
@@ -127,18 +113,6 @@ impl Avoidance for Deconflict {
         "deconflict"
     }
 
-    fn command(
-        &self,
-        scratch: &mut Scratch,
-        own: &VehicleState,
-        u_desired: f64,
-        sensed: &[Neighbour],
-        dt: f64,
-    ) -> Result<Command, Error> {
-        let sensing = Sensing::list(own, sensed);
-        self.command_sensing(scratch, own, u_desired, sensing, dt)
-    }
-
     fn command_sensing(
         &self,
         scratch: &mut Scratch,
@@ -147,15 +121,26 @@ impl Avoidance for Deconflict {
         sensing: Sensing<'_>,
         _dt: f64,
     ) -> Result<Command, Error> {
-        let d = scratch.controller.decide_prepared(
-            own,
-            sensing.own_direction,
-            u_desired,
-            sensing.neighbours,
-            sensing.skip,
-        )?;
-        Ok(command_of(&d))
+        Ok(command_of(&decide_sensing(
+            scratch, own, u_desired, sensing,
+        )?))
     }
+}
+
+/// The paper's law's decision on what the world senses for `own`.
+pub(crate) fn decide_sensing(
+    scratch: &mut Scratch,
+    own: &VehicleState,
+    u_desired: f64,
+    sensing: Sensing<'_>,
+) -> Result<deconflict::Decision, Error> {
+    scratch.controller.decide_prepared(
+        own,
+        sensing.own_direction,
+        u_desired,
+        sensing.neighbours,
+        sensing.skip,
+    )
 }
 
 /// The command the paper's law's decision `d` flies.
@@ -177,18 +162,6 @@ pub struct NoAvoidance;
 impl Avoidance for NoAvoidance {
     fn name(&self) -> &'static str {
         "none"
-    }
-
-    fn command(
-        &self,
-        scratch: &mut Scratch,
-        own: &VehicleState,
-        u_desired: f64,
-        sensed: &[Neighbour],
-        dt: f64,
-    ) -> Result<Command, Error> {
-        let sensing = Sensing::list(own, sensed);
-        self.command_sensing(scratch, own, u_desired, sensing, dt)
     }
 
     fn command_sensing(

@@ -28,18 +28,6 @@ impl Avoidance for AsymmetricDeconflict {
         "deconflict-asymmetric"
     }
 
-    fn command(
-        &self,
-        scratch: &mut Scratch,
-        own: &VehicleState,
-        u_desired: f64,
-        sensed: &[Neighbour],
-        dt: f64,
-    ) -> Result<Command, Error> {
-        let sensing = Sensing::list(own, sensed);
-        self.command_sensing(scratch, own, u_desired, sensing, dt)
-    }
-
     fn command_sensing(
         &self,
         scratch: &mut Scratch,
@@ -82,18 +70,18 @@ impl Avoidance for OrcaWithMargin {
         "orca-margin"
     }
 
-    fn command(
+    fn command_sensing(
         &self,
         scratch: &mut Scratch,
         own: &VehicleState,
         u_desired: f64,
-        sensed: &[Neighbour],
+        sensing: Sensing<'_>,
         dt: f64,
     ) -> Result<Command, Error> {
         INFLATED.with(|buf| {
             let mut buf = buf.borrow_mut();
             buf.clear();
-            buf.extend(sensed.iter().map(|n| Neighbour {
+            buf.extend(sensing.others().map(|n| Neighbour {
                 d_sep: n.d_sep * (1.0 + self.margin),
                 ..*n
             }));
