@@ -31,24 +31,29 @@ pub fn trace(world: &mut World) -> Vec<[u64; 5]> {
     let mut out = Vec::new();
     world
         .run(|w| {
-            let mut frame: Vec<[u64; 5]> = w
-                .vehicles()
-                .iter()
-                .zip(w.states().iter().zip(w.steps()))
-                .map(|(v, (s, step))| {
-                    [
-                        u64::from(v.id),
-                        s.position.x.to_bits(),
-                        s.position.y.to_bits(),
-                        s.heading.to_bits(),
-                        step.command.u.to_bits(),
-                    ]
-                })
-                .collect();
-            frame.sort_unstable_by_key(|r| r[0]);
-            out.extend(frame);
+            out.extend(frame(w));
             Ok(())
         })
         .expect("run");
     out
+}
+
+/// The current instant of `w` as [`trace`] records it: (id, x, y, heading, u) bits, by id.
+pub fn frame(w: &World) -> Vec<[u64; 5]> {
+    let mut frame: Vec<[u64; 5]> = w
+        .vehicles()
+        .iter()
+        .zip(w.states().iter().zip(w.steps()))
+        .map(|(v, (s, step))| {
+            [
+                u64::from(v.id),
+                s.position.x.to_bits(),
+                s.position.y.to_bits(),
+                s.heading.to_bits(),
+                step.command.u.to_bits(),
+            ]
+        })
+        .collect();
+    frame.sort_unstable_by_key(|r| r[0]);
+    frame
 }

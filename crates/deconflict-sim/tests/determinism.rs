@@ -2,7 +2,7 @@
 
 use deconflict_sim::{Grid, Recording, Scenario, VehicleMetrics};
 
-use crate::common::{scenario, trace};
+use crate::common::{frame, scenario, trace};
 
 /// Enough vehicles (1600) for several parallel work items, with limited sensing.
 fn crowd() -> Scenario {
@@ -137,8 +137,10 @@ fn re_sorting_restores_cell_order_for_any_thread_count() {
         world.keep_spatial_order(true);
         let (mut seen, mut checked) = (0, 0);
         let mut grid = Grid::new();
+        let mut got = Vec::new();
         pool.install(|| {
             world.run(|w| {
+                got.extend(frame(w));
                 if w.reorders() != seen {
                     seen = w.reorders();
                     grid.rebuild(w.states().iter().map(|s| s.position), range);
@@ -155,11 +157,6 @@ fn re_sorting_restores_cell_order_for_any_thread_count() {
         })
         .unwrap();
         assert_eq!(checked, 3);
-        let got = trace(&mut {
-            let mut w = s.world().unwrap();
-            w.keep_spatial_order(true);
-            w
-        });
         match &reference {
             None => reference = Some(got),
             Some(r) => assert!(*r == got, "{threads} threads differ"),
