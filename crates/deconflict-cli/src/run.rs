@@ -116,14 +116,14 @@ pub fn run(args: &RunArgs) -> Result<()> {
         ));
     }
 
-    print_summary(
+    print_out(&summary_text(
         &summary,
         elapsed,
         pool.current_num_threads(),
         out.path(),
         rows,
         &figures_note,
-    );
+    ));
     Ok(())
 }
 
@@ -190,17 +190,6 @@ pub fn law_params(law: &LawArgs, base: Params) -> Result<Params> {
     };
     p.validate().context("invalid --dsep, --umax or --eps")?;
     Ok(p)
-}
-
-fn print_summary(
-    s: &RunSummary,
-    elapsed: f64,
-    threads: usize,
-    out: &Path,
-    rows: u64,
-    figures_note: &str,
-) {
-    print_out(&summary_text(s, elapsed, threads, out, rows, figures_note));
 }
 
 /// The run's summary as printed on stdout.

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::desired::DesiredController;
-use crate::world::{Vehicle, VehicleStep};
+use crate::world::{for_each_chunk, Vehicle, VehicleStep};
 
 /// Which instant is being observed.
 #[derive(Clone, Copy, Debug)]
@@ -73,9 +73,6 @@ pub struct VehicleMetrics {
     /// Time the task was completed (goal reached), s.
     pub time_to_goal: Option<f64>,
 }
-
-/// Vehicles per parallel work item (as in the world).
-const CHUNK: usize = 512;
 
 /// One work item's share of the pair scan.
 #[derive(Clone, Copy, Debug, Default)]
@@ -368,20 +365,11 @@ impl Metrics {
         if self.cross_track.is_empty() {
             return;
         }
-        let cross =
-            |(acc, (vehicles, states)): (&mut [CrossTrack], (&[Vehicle], &[VehicleState]))| {
-                for ((a, v), s) in acc.iter_mut().zip(vehicles).zip(states) {
-                    a.add(v.desired.cross_track(s));
-                }
-            };
-        if vehicles.len() <= CHUNK {
-            cross((&mut self.cross_track, (vehicles, states)));
-        } else {
-            self.cross_track
-                .par_chunks_mut(CHUNK)
-                .zip(vehicles.par_chunks(CHUNK).zip(states.par_chunks(CHUNK)))
-                .for_each(cross);
-        }
+        for_each_chunk(&mut self.cross_track, |first, acc| {
+            for ((a, v), s) in acc.iter_mut().zip(&vehicles[first..]).zip(&states[first..]) {
+                a.add(v.desired.cross_track(s));
+            }
+        });
     }
 
     pub(crate) fn finish(&mut self, vehicles: &[Vehicle], states: &[VehicleState]) {

@@ -85,7 +85,13 @@ impl Avoidance for OrcaWithMargin {
                 d_sep: n.d_sep * (1.0 + self.margin),
                 ..*n
             }));
-            self.orca.command(scratch, own, u_desired, &buf, dt)
+            let inflated = Sensing {
+                neighbours: &buf,
+                skip: None,
+                own_direction: sensing.own_direction,
+            };
+            self.orca
+                .command_sensing(scratch, own, u_desired, inflated, dt)
         })
     }
 }

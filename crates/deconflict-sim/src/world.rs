@@ -155,7 +155,21 @@ pub const RELATIVE_SPEED_FLOOR: f64 = 1e-12;
 /// Vehicles per parallel work item. Each running item borrows a [`Worker`] from the world's
 /// pool and returns it, so buffers stop growing after the first steps (no allocation per
 /// step in steady state), and there are only as many as items ran at once.
-const CHUNK: usize = 512;
+pub(crate) const CHUNK: usize = 512;
+
+/// Calls `f(first, chunk)` on consecutive [`CHUNK`]-sized pieces of `items` (`first`: the
+/// index of the piece's first item), in parallel when there is more than one piece. Each
+/// item's result depends only on the item, so the split never changes the bits.
+pub(crate) fn for_each_chunk<T: Send>(items: &mut [T], f: impl Fn(usize, &mut [T]) + Sync) {
+    if items.len() <= CHUNK {
+        f(0, items);
+    } else {
+        items
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .for_each(|(c, chunk)| f(c * CHUNK, chunk));
+    }
+}
 
 /// Reusable buffers of one running work item. Results never depend on which worker an item
 /// gets: every buffer is cleared before use.
@@ -601,32 +615,26 @@ impl World {
         let params = self.settings.params;
         // Heading vectors in vehicle order (sequential memory, parallel), one sin_cos per
         // vehicle rather than one per pair; meanwhile, the grid rebuild on another thread.
-        let direction = |(out, states): (&mut [Vec2], &[VehicleState])| {
-            for (e, s) in out.iter_mut().zip(states) {
-                *e = Vec2::from_angle(s.heading);
-            }
-        };
         self.directions.resize(n, Vec2::ZERO);
         let (states, directions, grid) = (&self.states, &mut self.directions, &mut self.grid);
         let range = self.settings.sensing_range;
-        if n <= CHUNK {
+        let direction = |first: usize, out: &mut [Vec2]| {
+            for (e, s) in out.iter_mut().zip(&states[first..]) {
+                *e = Vec2::from_angle(s.heading);
+            }
+        };
+        let rebuild_grid = |grid: &mut Grid| {
             if let Some(range) = range {
                 grid.rebuild_states(states, range);
             }
-            direction((directions, states));
+        };
+        if n <= CHUNK {
+            rebuild_grid(grid);
+            direction(0, directions);
         } else {
             rayon::join(
-                || {
-                    if let Some(range) = range {
-                        grid.rebuild_states(states, range);
-                    }
-                },
-                || {
-                    directions
-                        .par_chunks_mut(CHUNK)
-                        .zip(states.par_chunks(CHUNK))
-                        .for_each(direction)
-                },
+                || rebuild_grid(grid),
+                || for_each_chunk(directions, direction),
             );
         }
         self.shared.clear();
@@ -781,35 +789,21 @@ impl World {
     /// Flies every vehicle's command for Δt (exact arcs) and advances the clock.
     pub fn integrate(&mut self) {
         let dt = self.settings.dt;
-        let fly = |(states, steps): (&mut [VehicleState], &[VehicleStep])| {
-            for (s, step) in states.iter_mut().zip(steps) {
+        let steps = &self.steps;
+        for_each_chunk(&mut self.states, |first, states| {
+            for (s, step) in states.iter_mut().zip(&steps[first..]) {
                 *s = advance(s, step.command.u, dt);
             }
-        };
-        if self.states.len() <= CHUNK {
-            fly((&mut self.states, &self.steps));
-        } else {
-            self.states
-                .par_chunks_mut(CHUNK)
-                .zip(self.steps.par_chunks(CHUNK))
-                .for_each(fly);
-        }
+        });
         self.step_index += 1;
         let t = self.time();
         // Each vehicle's mission progress is its own: order does not matter.
-        let advance_all = |(vehicles, states): (&mut [Vehicle], &[VehicleState])| {
-            for (v, s) in vehicles.iter_mut().zip(states) {
+        let states = &self.states;
+        for_each_chunk(&mut self.vehicles, |first, vehicles| {
+            for (v, s) in vehicles.iter_mut().zip(&states[first..]) {
                 v.desired.advance(s, t);
             }
-        };
-        if self.vehicles.len() <= CHUNK {
-            advance_all((&mut self.vehicles, &self.states));
-        } else {
-            self.vehicles
-                .par_chunks_mut(CHUNK)
-                .zip(self.states.par_chunks(CHUNK))
-                .for_each(advance_all);
-        }
+        });
     }
 
     /// Runs to the end: decide, report the frame, integrate; `on_frame` sees every instant
