@@ -90,8 +90,9 @@ pub fn neighbour_lists(k: usize, cases: usize, seed: u64) -> Vec<(VehicleState, 
 
 /// Times both methods on the same lists: `rounds` passes over `cases` distinct lists (use
 /// thousands: see `run_report`), each pass timing the law (called with a state, and as the
-/// simulator calls it) and ORCA back to back, in alternating order, so that a change in the machine's speed during the run (a shared VM) moves both
-/// alike. Reports the median pass of each.
+/// simulator calls it) and ORCA back to back, in alternating order, so that a change in the
+/// machine's speed during the run (a shared VM) moves all alike. Reports the median pass of
+/// each.
 pub fn control_cost(k: usize, cases: usize, rounds: usize) -> ControlCost {
     let lists = neighbour_lists(k, cases, 0xC0FFEE);
     let mut controller = Controller::new(Params::default()).expect("default params are valid");
