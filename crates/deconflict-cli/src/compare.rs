@@ -160,12 +160,17 @@ fn print_scenario(campaign: &Campaign, run: usize) -> Result<()> {
     let spec = runs
         .get(run)
         .with_context(|| format!("run {run}: the campaign has {} runs", runs.len()))?;
-    let method = &campaign.methods[spec.method].name;
-    let policy = if deconflict_sim::BUILT_IN_METHODS.contains(&method.as_str()) {
-        format!("policy = \"{method}\"\n")
+    let method = &campaign.methods[spec.method];
+    let mut live_table = String::new();
+    let policy = if let deconflict_sim::MethodKind::DeconflictLive(live) = method.kind {
+        live_table = live_toml(&live);
+        "policy = \"deconflict-live\"\n".to_string()
+    } else if deconflict_sim::BUILT_IN_METHODS.contains(&method.name.as_str()) {
+        format!("policy = \"{}\"\n", method.name)
     } else {
-        format!("# method {method:?} is a parameterised variant: `deconflict run` flies its default\npolicy = \"{}\"\n",
-            match campaign.methods[spec.method].kind {
+        format!("# method {:?} is a parameterised variant: `deconflict run` flies its default\npolicy = \"{}\"\n",
+            method.name,
+            match method.kind {
                 deconflict_sim::MethodKind::Orca(_) => "orca",
                 deconflict_sim::MethodKind::Cbf { .. } => "cbf",
                 _ => "deconflict", // eq. (42): add `saturation = "asymmetric"` under [params]
@@ -174,8 +179,25 @@ fn print_scenario(campaign: &Campaign, run: usize) -> Result<()> {
     let text = campaign
         .scenario_text(spec.family, spec.n, spec.seed)
         .map_err(sim_err)?;
-    print_out(&format!("{policy}{text}"));
+    print_out(&format!("{policy}{text}{live_table}"));
     Ok(())
+}
+
+/// The `[live]` table of a scenario file that flies exactly these options.
+fn live_toml(live: &deconflict::Live) -> String {
+    let horizon = live
+        .horizon
+        .map_or_else(|| "\"infinite\"".to_string(), |t| format!("{t:?}"));
+    let exit = match live.exit {
+        deconflict::Exit::SharedSense { bias } => {
+            format!("exit = \"shared-sense\"\nbias = {bias:?}")
+        }
+        _ => "exit = \"nearest\"".to_string(),
+    };
+    format!(
+        "[live]\nhorizon = {horizon}\nnear_field = {}\n{exit}\nwidening = {:?}\n",
+        live.near_field, live.widening
+    )
 }
 
 /// A y value (and optional error bar) of one (method, family, n).

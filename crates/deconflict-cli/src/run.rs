@@ -187,6 +187,7 @@ pub fn law_params(law: &LawArgs, base: Params) -> Result<Params> {
         u_max: law.umax.unwrap_or(base.u_max),
         epsilon: law.eps.unwrap_or(base.epsilon),
         saturation: base.saturation,
+        live: base.live,
     };
     p.validate().context("invalid --dsep, --umax or --eps")?;
     Ok(p)

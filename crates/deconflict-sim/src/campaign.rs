@@ -25,18 +25,19 @@
 use core::f64::consts::{PI, TAU};
 use std::fmt::Write as _;
 
-use deconflict::{Params, Vec2};
+use deconflict::{Live, Params, Vec2};
 use serde::Deserialize;
 
 use crate::cbf::Cbf;
 use crate::desired::bearing;
 use crate::error::SimError;
 use crate::heading_bands::HeadingBands;
+use crate::live_spec::{ExitSpec, HorizonSpec, LiveSpec};
 use crate::orca::Orca;
 use crate::policy::{Avoidance, Deconflict, NoAvoidance};
 use crate::rng::SplitMix64;
 use crate::scenario::{Count, NonNegative, Positive, Scenario};
-use crate::variants::{AsymmetricDeconflict, OrcaWithMargin};
+use crate::variants::{AsymmetricDeconflict, DeconflictLive, OrcaWithMargin};
 
 /// The built-in smoke campaign (`campaigns/smoke.toml`): seconds on two cores.
 pub const SMOKE: &str = include_str!("../../../campaigns/smoke.toml");
@@ -44,7 +45,14 @@ pub const SMOKE: &str = include_str!("../../../campaigns/smoke.toml");
 pub const FULL: &str = include_str!("../../../campaigns/full.toml");
 
 /// The built-in methods, in their usual order.
-pub const BUILT_IN_METHODS: [&str; 5] = ["none", "deconflict", "orca", "cbf", "bands"];
+pub const BUILT_IN_METHODS: [&str; 6] = [
+    "none",
+    "deconflict",
+    "deconflict-live",
+    "orca",
+    "cbf",
+    "bands",
+];
 
 /// A campaign file as written.
 #[derive(Clone, Debug, Deserialize)]
@@ -93,6 +101,23 @@ pub enum VariantSpec {
         name: String,
         /// Ratio of eq. (42), in [0, 1] (default 0.5, the paper's).
         right_fraction: Option<NonNegative>,
+    },
+    /// `deconflict-live` with its own options (`docs/beyond-the-paper.md`); every key
+    /// optional, defaults those of the built-in `deconflict-live`.
+    #[serde(rename = "deconflict-live")]
+    DeconflictLive {
+        /// Method name.
+        name: String,
+        /// τ, s, or "infinite" (default 2π/u_max).
+        horizon: Option<HorizonSpec>,
+        /// Keep full cones within turning reach (default true).
+        near_field: Option<bool>,
+        /// "shared-sense" (default) or "nearest".
+        exit: Option<ExitSpec>,
+        /// Bias of the shared sense, rad (default 0.5).
+        bias: Option<NonNegative>,
+        /// Cone widening, rad (default ε).
+        widening: Option<NonNegative>,
     },
     /// ORCA with its own time horizon and heading gain.
     Orca {
@@ -255,6 +280,8 @@ pub enum MethodKind {
     None,
     /// The paper's law.
     Deconflict,
+    /// The paper's law extended by these options (`deconflict-live`).
+    DeconflictLive(Live),
     /// The paper's law with eq. (42)'s saturation at this ratio.
     DeconflictAsymmetric {
         /// Fraction of u_max allowed for desired right turns.
@@ -288,6 +315,7 @@ impl Method {
         match self.kind {
             MethodKind::None => (Box::new(NoAvoidance), None),
             MethodKind::Deconflict => (Box::new(Deconflict), None),
+            MethodKind::DeconflictLive(live) => (Box::new(DeconflictLive { live }), None),
             MethodKind::DeconflictAsymmetric { right_fraction } => {
                 (Box::new(AsymmetricDeconflict { right_fraction }), None)
             }
@@ -521,7 +549,7 @@ impl Campaign {
         params
             .validate()
             .map_err(|e| SimError::invalid("params", e.to_string()))?;
-        let methods = resolve_methods(&file)?;
+        let methods = resolve_methods(&file, &params)?;
         if file.family.is_empty() {
             return Err(SimError::invalid(
                 "family",
@@ -816,10 +844,32 @@ fn prefix(e: SimError, at: &str) -> SimError {
     }
 }
 
-fn resolve_methods(file: &CampaignFile) -> Result<Vec<Method>, SimError> {
+fn resolve_methods(file: &CampaignFile, params: &Params) -> Result<Vec<Method>, SimError> {
     let mut variants: Vec<Method> = Vec::new();
     for (k, v) in file.variant.iter().enumerate() {
         let m = match v {
+            VariantSpec::DeconflictLive {
+                name,
+                horizon,
+                near_field,
+                exit,
+                bias,
+                widening,
+            } => {
+                let spec = LiveSpec {
+                    horizon: *horizon,
+                    near_field: *near_field,
+                    exit: *exit,
+                    bias: *bias,
+                    widening: *widening,
+                };
+                Method {
+                    name: name.clone(),
+                    kind: MethodKind::DeconflictLive(
+                        spec.resolve(params, &format!("variant[{k}]"))?,
+                    ),
+                }
+            }
             VariantSpec::Deconflict {
                 name,
                 right_fraction,
@@ -903,6 +953,9 @@ fn resolve_methods(file: &CampaignFile) -> Result<Vec<Method>, SimError> {
         let kind = match name.as_str() {
             "none" => MethodKind::None,
             "deconflict" => MethodKind::Deconflict,
+            "deconflict-live" => {
+                MethodKind::DeconflictLive(LiveSpec::default().resolve(params, "deconflict-live")?)
+            }
             "orca" => MethodKind::Orca(Orca::default()),
             "cbf" => {
                 let d = Cbf::default();

@@ -16,6 +16,7 @@ mod desired;
 mod error;
 mod heading_bands;
 mod integrate;
+mod live_spec;
 mod metrics;
 mod neighbours;
 mod orca;
@@ -45,6 +46,7 @@ pub use desired::{bearing, ConstantTurn, Desired, DesiredController, PathFollowi
 pub use error::SimError;
 pub use heading_bands::HeadingBands;
 pub use integrate::advance;
+pub use live_spec::{ExitSpec, HorizonSpec, LiveSpec};
 pub use metrics::{Collisions, Metrics, MinSeparation, PairObservation, VehicleMetrics};
 pub use neighbours::Grid;
 pub use orca::Orca;
@@ -61,5 +63,5 @@ pub use snapshot::{parse_snapshot, read_snapshot, snapshot_vehicles, SnapshotRow
 pub use summary::{
     quantile, wilson_interval, GroupSummary, SizeSummary, Spread, Summary, DEEP, Z95,
 };
-pub use variants::{AsymmetricDeconflict, OrcaWithMargin};
+pub use variants::{AsymmetricDeconflict, DeconflictLive, OrcaWithMargin};
 pub use world::{Settings, Vehicle, VehicleStep, World, RELATIVE_SPEED_FLOOR};

@@ -27,6 +27,8 @@ pub struct Scratch {
     pub controller: Controller,
     /// Buffer for ORCA's neighbour list.
     pub agents: Vec<std::borrow::Cow<'static, dodgy_2d::Agent>>,
+    /// The `deconflict-live` controller, made on first use from `controller`'s parameters.
+    pub live: Option<Controller>,
 }
 
 impl Scratch {
@@ -35,6 +37,7 @@ impl Scratch {
         Ok(Scratch {
             controller: Controller::new(params)?,
             agents: Vec::new(),
+            live: None,
         })
     }
 }
@@ -212,8 +215,18 @@ mod tests {
                 }),
             ),
         ];
-        let named = ["deconflict", "none", "orca", "cbf", "bands"]
-            .map(|name| (name, crate::scenario::policy_by_name(name).unwrap()));
+        let named = [
+            "deconflict",
+            "deconflict-live",
+            "none",
+            "orca",
+            "cbf",
+            "bands",
+        ]
+        .map(|name| {
+            let policy = crate::scenario::policy_by_name(name, &Params::default()).unwrap();
+            (name, policy)
+        });
         for (name, policy) in named.into_iter().chain(variants) {
             for case in 0..200 {
                 let own = VehicleState::new(0.0, 0.0, rng.range(-3.0, 3.0), 1.0).unwrap();

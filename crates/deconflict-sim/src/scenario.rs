@@ -8,13 +8,15 @@
 use std::path::Path;
 
 use core::f64::consts::{PI, TAU};
-use deconflict::{Params, Saturation, Vec2, VehicleState};
+use deconflict::{Live, Params, Saturation, Vec2, VehicleState};
 use serde::Deserialize;
 
 use crate::desired::{bearing, ConstantTurn, Desired, PathFollowing, Waypoints};
 use crate::error::SimError;
+use crate::live_spec::LiveSpec;
 use crate::policy::{Avoidance, Deconflict, NoAvoidance};
 use crate::rng::SplitMix64;
+use crate::variants::DeconflictLive;
 use crate::world::{Settings, Vehicle, World};
 
 /// A finite number (rejects NaN and ±∞ at parse time).
@@ -324,6 +326,8 @@ pub struct ScenarioFile {
     pub non_cooperative_fraction: Option<NonNegative>,
     /// Controller parameters.
     pub params: Option<ParamsSpec>,
+    /// Options of `policy = "deconflict-live"` (see `docs/beyond-the-paper.md`).
+    pub live: Option<LiveSpec>,
     /// Default desired controller (default: path following with k1 = 1, k2 = 5).
     pub desired: Option<DesiredSpec>,
     /// Explicit vehicles.
@@ -345,14 +349,18 @@ pub struct Scenario {
     pub seed: u64,
     /// Policy name.
     pub policy: String,
+    /// Options of `deconflict-live`, resolved (the paper's law for other policies).
+    pub live: Live,
     file: ScenarioFile,
 }
 
-/// The avoidance policy for a name: "deconflict", "none", "orca", "cbf" or "bands" (each with
-/// its default parameters; campaigns can set them, see `Campaign`).
-pub fn policy_by_name(name: &str) -> Result<Box<dyn Avoidance>, SimError> {
+/// The avoidance policy for a name: "deconflict", "deconflict-live", "none", "orca", "cbf" or
+/// "bands" (each with its default parameters, those of `deconflict-live` for `params`;
+/// scenario files and campaigns can set them).
+pub fn policy_by_name(name: &str, params: &Params) -> Result<Box<dyn Avoidance>, SimError> {
     match name {
         "deconflict" => Ok(Box::new(Deconflict)),
+        "deconflict-live" => Ok(Box::new(DeconflictLive::recommended(params))),
         "none" => Ok(Box::new(NoAvoidance)),
         "orca" => Ok(Box::new(crate::orca::Orca::default())),
         "cbf" => Ok(Box::new(crate::cbf::Cbf::default())),
@@ -360,13 +368,21 @@ pub fn policy_by_name(name: &str) -> Result<Box<dyn Avoidance>, SimError> {
         other => Err(SimError::invalid(
             "policy",
             format!(
-                "unknown policy {other:?} (expected \"deconflict\", \"orca\", \"cbf\", \"bands\" or \"none\")"
+                "unknown policy {other:?} (expected \"deconflict\", \"deconflict-live\", \"orca\", \"cbf\", \"bands\" or \"none\")"
             ),
         )),
     }
 }
 
 impl Scenario {
+    /// A fresh instance of the scenario's policy, with its options.
+    pub fn policy(&self) -> Result<Box<dyn Avoidance>, SimError> {
+        if self.policy == "deconflict-live" {
+            return Ok(Box::new(DeconflictLive { live: self.live }));
+        }
+        policy_by_name(&self.policy, &self.settings.params)
+    }
+
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Self, SimError> {
         load_file(path, Self::parse)
@@ -421,7 +437,18 @@ impl Scenario {
             }
         }
         let policy = file.policy.clone().unwrap_or_else(|| "deconflict".into());
-        policy_by_name(&policy)?;
+        policy_by_name(&policy, &params)?;
+        let live = match (&file.live, policy.as_str()) {
+            (Some(spec), "deconflict-live") => spec.resolve(&params, "live")?,
+            (None, "deconflict-live") => LiveSpec::default().resolve(&params, "live")?,
+            (Some(_), other) => {
+                return Err(SimError::invalid(
+                    "live",
+                    format!("a [live] table needs policy = \"deconflict-live\", not {other:?}"),
+                ))
+            }
+            (None, _) => Live::PAPER,
+        };
         let settings = Settings {
             params,
             dt: file.dt.map_or(0.01, |v| v.0),
@@ -436,6 +463,7 @@ impl Scenario {
             settings,
             seed: file.seed.unwrap_or(0),
             policy,
+            live,
             file,
         })
     }
@@ -500,11 +528,7 @@ impl Scenario {
 
     /// A world for this scenario.
     pub fn world(&self) -> Result<World, SimError> {
-        World::with_policy(
-            self.settings,
-            self.vehicles()?,
-            policy_by_name(&self.policy)?,
-        )
+        World::with_policy(self.settings, self.vehicles()?, self.policy()?)
     }
 }
 

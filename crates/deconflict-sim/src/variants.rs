@@ -3,10 +3,10 @@
 
 use std::cell::RefCell;
 
-use deconflict::{Error, Neighbour, VehicleState};
+use deconflict::{Controller, Error, Live, Neighbour, VehicleState};
 
 use crate::orca::Orca;
-use crate::policy::{Avoidance, Command, Deconflict, Scratch, Sensing};
+use crate::policy::{command_of, Avoidance, Command, Deconflict, Scratch, Sensing};
 
 /// The paper's law with u_d saturated by eq. (42) before the law:
 ///
@@ -93,5 +93,52 @@ impl Avoidance for OrcaWithMargin {
             self.orca
                 .command_sensing(scratch, own, u_desired, inflated, dt)
         })
+    }
+}
+
+/// `deconflict-live`: the paper's law with the options of [`deconflict::Live`] (finite
+/// horizon, near field, shared rotation sense, widening; `docs/beyond-the-paper.md`). The γ
+/// diagnostics are those of the extended law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeconflictLive {
+    /// The extension's options; [`Live::PAPER`] flies the paper's law.
+    pub live: Live,
+}
+
+impl DeconflictLive {
+    /// The recommended options for the world's u_max and ε ([`Live::recommended`]).
+    pub fn recommended(params: &deconflict::Params) -> Self {
+        DeconflictLive {
+            live: Live::recommended(params.u_max, params.epsilon),
+        }
+    }
+}
+
+impl Avoidance for DeconflictLive {
+    fn name(&self) -> &'static str {
+        "deconflict-live"
+    }
+
+    fn command_sensing(
+        &self,
+        scratch: &mut Scratch,
+        own: &VehicleState,
+        u_desired: f64,
+        sensing: Sensing<'_>,
+        _dt: f64,
+    ) -> Result<Command, Error> {
+        let params = scratch.controller.params().with_live(self.live)?;
+        let controller = match &mut scratch.live {
+            Some(c) if *c.params() == params => c,
+            slot => slot.insert(Controller::new(params)?),
+        };
+        let decision = controller.decide_prepared(
+            own,
+            sensing.own_direction,
+            u_desired,
+            sensing.neighbours,
+            sensing.skip,
+        )?;
+        Ok(command_of(&decision))
     }
 }

@@ -11,9 +11,10 @@ use crate::error::{check, Error};
 use crate::fast::{fast_gammas, push_cone, tagged, unite, Cones, FastArc, Neighbour};
 use crate::geometry::Vec2;
 use crate::law::{control_function_piece, Piece};
+use crate::live::{conflict_gammas, live_cone};
 use crate::params::Params;
 use crate::state::VehicleState;
-use crate::union::{united_gammas, Gammas, TaggedArc, UnitedArc};
+use crate::union::{united_gammas, Gammas, Situation, TaggedArc, UnitedArc};
 
 /// The turn rate to fly and why.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -78,6 +79,9 @@ pub struct Controller {
     united: Vec<FastArc>,
     keys: Vec<u128>,
     outside: Vec<u32>,
+    /// Cones of the last call under `params.live` (empty for the paper's law).
+    live_arcs: Vec<TaggedArc>,
+    live_united: Vec<UnitedArc>,
 }
 
 impl Controller {
@@ -91,6 +95,8 @@ impl Controller {
             united: Vec::new(),
             keys: Vec::new(),
             outside: Vec::new(),
+            live_arcs: Vec::new(),
+            live_united: Vec::new(),
         })
     }
 
@@ -132,6 +138,16 @@ impl Controller {
         I: IntoIterator<Item = Sensed>,
     {
         self.begin(own)?;
+        if !self.params.live.is_paper() {
+            let mut separation_violations = 0;
+            for (index, s) in sensed.into_iter().enumerate() {
+                s.state.validate().map_err(|e| e.for_neighbour(index))?;
+                check("d_sep", s.d_sep, |d| d > 0.0, "d_sep > 0")
+                    .map_err(|e| e.for_neighbour(index))?;
+                separation_violations += self.push_live(own, &s.state, s.d_sep, index);
+            }
+            return self.finish_live(own, u_desired, separation_violations);
+        }
         let own_dir = Vec2::from_angle(own.heading);
         let mut separation_violations = 0;
         for (index, s) in sensed.into_iter().enumerate() {
@@ -198,11 +214,25 @@ impl Controller {
         self.begin(own)?;
         check("own_direction.x", own_direction.x, |_| true, "finite")?;
         check("own_direction.y", own_direction.y, |_| true, "finite")?;
-        self.reserve(neighbours.len());
         let (before, after) = match skip {
             Some(i) if i < neighbours.len() => (&neighbours[..i], &neighbours[i + 1..]),
             _ => (neighbours, &[][..]),
         };
+        if !self.params.live.is_paper() {
+            let mut violations = 0;
+            let indexed = before.iter().enumerate().chain(
+                after
+                    .iter()
+                    .enumerate()
+                    .map(|(k, n)| (k + before.len() + 1, n)),
+            );
+            for (index, n) in indexed {
+                check_neighbour(n).map_err(|e| e.for_neighbour(index))?;
+                violations += self.push_live(own, &n.state(), n.d_sep, index);
+            }
+            return self.finish_live(own, u_desired, violations);
+        }
+        self.reserve(neighbours.len());
         let violations = self.push_all(own, own_direction, before, 0)?
             + self.push_all(own, own_direction, after, before.len() + 1)?;
         self.finish(u_desired, violations)
@@ -254,7 +284,62 @@ impl Controller {
         own.validate()?;
         self.own_heading = own.heading;
         self.cones.clear();
+        self.live_arcs.clear();
         Ok(())
+    }
+
+    /// Pushes the cone of one sensed vehicle under `params.live`; 1 if it is inside d_sep.
+    fn push_live(
+        &mut self,
+        own: &VehicleState,
+        other: &VehicleState,
+        d_sep: f64,
+        index: usize,
+    ) -> usize {
+        let arcs = &mut self.live_arcs;
+        live_cone(
+            own,
+            other,
+            d_sep,
+            self.params.u_max,
+            &self.params.live,
+            &mut |arc| {
+                arcs.push(TaggedArc {
+                    arc,
+                    neighbour: index,
+                })
+            },
+        );
+        usize::from((other.position - own.position).length_squared() < d_sep * d_sep)
+    }
+
+    /// γ± and F under `params.live`: the union of [`united_gammas`], the exit of
+    /// [`Live::exit`](crate::Live::exit).
+    fn finish_live(
+        &mut self,
+        own: &VehicleState,
+        u_desired: f64,
+        separation_violations: usize,
+    ) -> Result<Decision, Error> {
+        let (u_desired_sat, desired_limited) = self.params.saturate_desired(u_desired)?;
+        let mut gammas = united_gammas(own.heading, &self.live_arcs, &mut self.live_united);
+        if let Situation::Conflict { .. } = gammas.situation {
+            gammas = conflict_gammas(&self.live_united, self.params.live.exit);
+        }
+        let (u, piece) = control_function_piece(
+            gammas.gamma_plus,
+            gammas.gamma_minus,
+            u_desired_sat,
+            &self.params,
+        );
+        Ok(Decision {
+            u,
+            u_desired: u_desired_sat,
+            desired_limited,
+            gammas,
+            piece,
+            separation_violations,
+        })
     }
 
     #[inline]
@@ -302,7 +387,11 @@ impl Controller {
     /// The cones of the last call, one entry per arc, tagged with the sensed vehicle, in
     /// absolute headings (computed on demand from the hot path's edge vectors).
     pub fn cones(&self) -> impl Iterator<Item = TaggedArc> + '_ {
-        self.cones.arcs.iter().map(|a| tagged(a, self.own_heading))
+        self.cones
+            .arcs
+            .iter()
+            .map(|a| tagged(a, self.own_heading))
+            .chain(self.live_arcs.iter().copied())
     }
 
     /// The united cones of the last call, as radian offsets from the own heading then, in
@@ -311,6 +400,11 @@ impl Controller {
     /// Computed on demand: a conflict-free call finds γ± without uniting (see
     /// `fast_gammas`), so the union is a diagnostic that costs only when asked for.
     pub fn united(&self) -> Vec<UnitedArc> {
+        if !self.params.live.is_paper() {
+            let mut united = Vec::new();
+            united_gammas(self.own_heading, &self.live_arcs, &mut united);
+            return united;
+        }
         let (mut keys, mut arcs) = (Vec::new(), Vec::new());
         unite(&self.cones.arcs, &mut keys, &mut arcs);
         arcs.iter().map(|a| a.united()).collect()

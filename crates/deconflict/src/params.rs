@@ -1,6 +1,7 @@
 //! Controller parameters (Sec. V's values are the defaults).
 
 use crate::error::{check, Error};
+use crate::live::Live;
 
 /// How the desired turn rate u_d is limited before it enters the control function F.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,6 +44,10 @@ pub struct Params {
     pub epsilon: f64,
     /// Saturation of u_d: eq. (28) (default) or eq. (42).
     pub saturation: Saturation,
+    /// Options beyond the paper (`deconflict-live`); the default, [`Live::PAPER`], is the
+    /// paper's law bit for bit.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub live: Live,
 }
 
 impl Default for Params {
@@ -53,6 +58,7 @@ impl Default for Params {
             u_max: 1.0,
             epsilon: 0.1,
             saturation: Saturation::Symmetric,
+            live: Live::PAPER,
         }
     }
 }
@@ -70,13 +76,23 @@ impl Params {
             u_max,
             epsilon,
             saturation,
+            live: Live::PAPER,
         };
         params.validate()?;
         Ok(params)
     }
 
-    /// Checks every field: finite, d_sep > 0, u_max ≥ 0, ε > 0, 0 ≤ right_fraction ≤ 1.
+    /// The same parameters with the extension's options `live` (validated).
+    pub fn with_live(self, live: Live) -> Result<Self, Error> {
+        let params = Params { live, ..self };
+        params.validate()?;
+        Ok(params)
+    }
+
+    /// Checks every field: finite, d_sep > 0, u_max ≥ 0, ε > 0, 0 ≤ right_fraction ≤ 1, and
+    /// the extension's options ([`Live::validate`]).
     pub fn validate(&self) -> Result<(), Error> {
+        self.live.validate()?;
         check("d_sep", self.d_sep, |d| d > 0.0, "d_sep > 0")?;
         check("u_max", self.u_max, |u| u >= 0.0, "u_max >= 0")?;
         check("epsilon", self.epsilon, |e| e > 0.0, "epsilon > 0")?;

@@ -26,6 +26,7 @@ fn with_params(
         u_max,
         epsilon,
         saturation,
+        live: deconflict::Live::PAPER,
     };
     // (Compared by field and kind: the rejected value may be NaN, which is not == itself.)
     let key = |e: Option<Error>| e.map(|e| (e.field, e.kind, e.neighbour));

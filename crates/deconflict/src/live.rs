@@ -1,0 +1,308 @@
+//! `deconflict-live`: options that extend the paper's law so that dense traffic gets home.
+//! Every option's default is the paper's law ([`Live::PAPER`]); `docs/beyond-the-paper.md`
+//! derives each one and states which of the paper's results survive it.
+//!
+//! ```text
+//! Definition 2 with a horizon τ:  min_{0<t≤τ} ‖r − v t‖ < d_sep            (10), truncated
+//!   ⇔ v = v_i − v_j ∈ ⋃_{0<t≤τ} disc(r/t, d_sep/t)  (the cone of Fig. 1 cut by the cap disc)
+//! horizon for a conflict first seen at the cap to be resolved (both turning at u_max the
+//! same way, any speeds; derivation in docs/beyond-the-paper.md):   τ ≥ 1/u_max
+//! near field (full cone kept):  ‖r‖ < d_sep + 2 (v_i + v_j)/u_max
+//! shared rotation sense: leave clockwise unless the anticlockwise exit is shorter by > b
+//! widening: every arc grown by δ on both sides (a superset of the conflicting headings)
+//! ```
+//!
+//! This module computes the cones; [`Controller`](crate::Controller) unites them and picks the
+//! exit when [`Params::live`](crate::Params::live) is not [`Live::PAPER`].
+
+use core::f64::consts::{PI, TAU};
+
+use crate::cone::heading_cone;
+use crate::error::{check, Error};
+use crate::geometry::{wrap_to_tau, HeadingArc, Vec2};
+use crate::state::VehicleState;
+use crate::union::{Gammas, Situation, Turn, UnitedArc, TIE_TOLERANCE};
+
+/// How a vehicle in conflict chooses the side by which it leaves its united cone.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
+pub enum Exit {
+    /// The paper's rule: the nearer edge, ties to the left (Sec. IV; see `united_gammas`).
+    Nearest,
+    /// A rotation sense shared by every vehicle, like the maritime rule that both vessels
+    /// alter course to starboard: leave clockwise (turn right) unless the anticlockwise exit
+    /// is shorter by more than `bias` rad. Two vehicles of a pair that leave in the same sense
+    /// rotate their relative velocity at the sum of their turn rates (eq. (36): like signs of
+    /// u_i and u_j maximise dγ/dt); opposite senses cancel and they turn into each other.
+    /// Range: 0 ≤ `bias` < π.
+    SharedSense {
+        /// How much longer (rad) the clockwise exit may be before the vehicle goes left.
+        bias: f64,
+    },
+}
+
+/// The extension's options. [`Live::PAPER`] (the `Default`) is the paper's law exactly, bit
+/// for bit; [`Live::recommended`] is the `deconflict-live` method.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Live {
+    /// τ: look-ahead of Definition 2, s. A heading conflicts only if the pair, flying straight,
+    /// comes closer than d_sep within τ. `None` (default): the paper's infinite horizon.
+    /// Range: > 0; at least 1/u_max for the two-vehicle guarantee.
+    pub horizon: Option<f64>,
+    /// Keep the full (infinite-horizon) cone of neighbours within turning reach,
+    /// ‖r‖ < d_sep + 2(v_i + v_j)/u_max, when a horizon is set. Default `false`.
+    pub near_field: bool,
+    /// How a vehicle in conflict picks its exit. Default [`Exit::Nearest`] (the paper's).
+    pub exit: Exit,
+    /// δ: every cone arc is widened by δ on both sides, rad. Default 0. Range: 0 ≤ δ < π.
+    /// Closes slivers of free gap narrower than 2δ, between which a vehicle can be pinned.
+    pub widening: f64,
+}
+
+impl Default for Live {
+    fn default() -> Self {
+        Live::PAPER
+    }
+}
+
+impl Live {
+    /// No extension: the paper's law.
+    pub const PAPER: Live = Live {
+        horizon: None,
+        near_field: false,
+        exit: Exit::Nearest,
+        widening: 0.0,
+    };
+
+    /// The `deconflict-live` method for a turn-rate limit `u_max` and band width `epsilon`
+    /// (see `docs/beyond-the-paper.md`): horizon τ = 2π/u_max (the time of a full turn, twice
+    /// the time it takes to reverse the heading, well above the 1/u_max the two-vehicle
+    /// argument needs), the near field, the shared sense with bias ½ rad, widening δ = ε.
+    /// With u_max = 0 no horizon is set (no turn can resolve anything in finite time).
+    pub fn recommended(u_max: f64, epsilon: f64) -> Live {
+        Live {
+            horizon: (u_max > 0.0).then(|| TAU / u_max),
+            near_field: true,
+            exit: Exit::SharedSense { bias: 0.5 },
+            widening: epsilon,
+        }
+    }
+
+    /// `true` when these options are the paper's law.
+    pub fn is_paper(&self) -> bool {
+        *self == Live::PAPER
+    }
+
+    /// Checks every field: horizon finite and > 0, 0 ≤ bias < π, 0 ≤ widening < π.
+    pub fn validate(&self) -> Result<(), Error> {
+        if let Some(tau) = self.horizon {
+            check("horizon", tau, |t| t > 0.0, "horizon > 0")?;
+        }
+        if let Exit::SharedSense { bias } = self.exit {
+            check("bias", bias, |b| (0.0..PI).contains(&b), "0 <= bias < pi")?;
+        }
+        check(
+            "widening",
+            self.widening,
+            |w| (0.0..PI).contains(&w),
+            "0 <= widening < pi",
+        )?;
+        Ok(())
+    }
+}
+
+/// `true` when `r(t) = r − v t` comes closer than `d_sep` for some 0 < t ≤ `horizon`, with
+/// ‖r‖ ≥ d_sep (Definition 2 truncated at τ). Boundary: v = 0 or an opening pair is no
+/// conflict; the closest approach is taken at t = clamp(r·v/‖v‖², 0, τ).
+pub fn conflict_within(r: Vec2, v: Vec2, d_sep: f64, horizon: f64) -> bool {
+    let vv = v.length_squared();
+    if vv == 0.0 {
+        return false;
+    }
+    let t = (r.dot(v) / vv).min(horizon);
+    if t <= 0.0 {
+        return false;
+    }
+    (r - v * t).length_squared() < d_sep * d_sep
+}
+
+/// Most boundary candidates of one truncated cone: the edges of up to four arcs of the
+/// infinite cone, two crossings of the cap circle, and the wrap-around repeat.
+const MAX_CANDIDATES: usize = 12;
+
+/// The arcs of `other`'s cone as the options `live` see it, pushed into `out` (absolute
+/// headings): the paper's cone ([`heading_cone`]), truncated at the horizon unless the pair
+/// is inside d_sep or in the near field, then widened.
+///
+/// The truncated cone is exact: its boundary headings are among the infinite cone's edges
+/// and the headings at which the relative velocity crosses the cap circle
+/// ‖r − v τ‖ = d_sep; each interval between consecutive candidates is classified by
+/// [`conflict_within`] at its midpoint (as `heading_cone` does for unequal speeds).
+///
+/// # Runtime
+/// O(1): a pair that cannot come within d_sep in τ whatever the headings
+/// (‖r‖ − d_sep ≥ (v_i + v_j) τ) costs a square root; others up to about a dozen
+/// trigonometric calls.
+pub fn live_cone(
+    own: &VehicleState,
+    other: &VehicleState,
+    d_sep: f64,
+    u_max: f64,
+    live: &Live,
+    out: &mut impl FnMut(HeadingArc),
+) {
+    let r = other.position - own.position;
+    let dist = r.length();
+    let reach = own.speed + other.speed;
+    let truncate_at = live.horizon.filter(|_| dist >= d_sep).filter(|_| {
+        // The near field keeps the paper's cone: within d_sep + 2(v_i + v_j)/u_max both
+        // vehicles can reach each other within half a turn.
+        !(live.near_field && (u_max <= 0.0 || dist < d_sep + 2.0 * reach / u_max))
+    });
+    if let Some(tau) = truncate_at {
+        if dist - d_sep >= reach * tau {
+            return;
+        }
+    }
+    let cone = heading_cone(own, other, d_sep);
+    if cone.is_empty() {
+        return;
+    }
+    let widen = |arc: HeadingArc, out: &mut dyn FnMut(HeadingArc)| {
+        let width = arc.width + 2.0 * live.widening;
+        out(if width >= TAU {
+            HeadingArc {
+                lo: 0.0,
+                width: TAU,
+            }
+        } else {
+            HeadingArc {
+                lo: wrap_to_tau(arc.lo - live.widening),
+                width,
+            }
+        });
+    };
+    let Some(tau) = truncate_at else {
+        for &arc in cone.arcs() {
+            widen(arc, out);
+        }
+        return;
+    };
+
+    let mut candidates = [0.0; MAX_CANDIDATES];
+    let mut len = 0;
+    for arc in cone.arcs() {
+        for edge in [arc.lo, arc.hi()] {
+            candidates[len] = wrap_to_tau(edge);
+            len += 1;
+        }
+    }
+    // Cap crossings: ‖v_i τ e(ψ) − (r + v_j τ)‖ = d_sep, a circle–circle intersection.
+    let centre = r + other.velocity() * tau;
+    let radius = own.speed * tau;
+    let c = centre.length();
+    if radius > 0.0 && c > 0.0 {
+        let cos_phi = (radius * radius + c * c - d_sep * d_sep) / (2.0 * radius * c);
+        if cos_phi.abs() <= 1.0 {
+            let phi = cos_phi.acos();
+            let base = centre.angle();
+            for psi in [base - phi, base + phi] {
+                candidates[len] = wrap_to_tau(psi);
+                len += 1;
+            }
+        }
+    }
+    let candidates = &mut candidates[..len];
+    candidates.sort_unstable_by(f64::total_cmp);
+    let other_velocity = other.velocity();
+    let conflicting = |psi: f64| {
+        let v = Vec2::from_angle(psi) * own.speed - other_velocity;
+        conflict_within(r, v, d_sep, tau)
+    };
+    // Walk the intervals between consecutive candidates (the last wraps to the first),
+    // joining consecutive conflicting ones into arcs.
+    let n = candidates.len();
+    let mut open: Option<(f64, f64)> = None; // (lo, hi) of the arc being grown
+    let mut first_arc: Option<(f64, f64)> = None;
+    for k in 0..n {
+        let lo = candidates[k];
+        let hi = if k + 1 < n {
+            candidates[k + 1]
+        } else {
+            candidates[0] + TAU
+        };
+        if hi <= lo {
+            continue;
+        }
+        if conflicting(0.5 * (lo + hi)) {
+            open = Some(match open {
+                Some((start, _)) => (start, hi),
+                None => (lo, hi),
+            });
+        } else if let Some(arc) = open.take() {
+            if first_arc.is_none() && arc.0 == candidates[0] {
+                first_arc = Some(arc);
+            } else {
+                widen(arc_of(arc), out);
+            }
+        }
+    }
+    match (open, first_arc) {
+        // The arc open at the end continues into the one that started at the first candidate.
+        (Some((start, _)), Some((_, end))) => widen(arc_of((start, end + TAU)), out),
+        (Some(arc), None) => widen(arc_of(arc), out),
+        (None, Some(arc)) => widen(arc_of(arc), out),
+        (None, None) => {}
+    }
+}
+
+fn arc_of((lo, hi): (f64, f64)) -> HeadingArc {
+    let width = (hi - lo).min(TAU);
+    HeadingArc {
+        lo: wrap_to_tau(lo),
+        width,
+    }
+}
+
+/// γ± of a heading inside the last of `united` (the arc that contains the own heading,
+/// offset 2π, as `united_gammas` leaves it) when the exit is chosen by `exit`.
+pub(crate) fn conflict_gammas(united: &[UnitedArc], exit: Exit) -> Gammas {
+    let last = united[united.len() - 1];
+    let exit_left = last.end - TAU;
+    let exit_right = TAU - last.start;
+    let go_left = match exit {
+        Exit::Nearest => exit_left <= exit_right + TIE_TOLERANCE,
+        Exit::SharedSense { bias } => exit_right > exit_left + bias,
+    };
+    let single = united.len() == 1;
+    if go_left {
+        let (gap_end, source) = if single {
+            (last.start, last.start_source)
+        } else {
+            (united[0].start, united[0].start_source)
+        };
+        Gammas {
+            gamma_plus: -exit_left,
+            gamma_minus: gap_end,
+            situation: Situation::Conflict { exit: Turn::Left },
+            plus_source: Some(last.end_source),
+            minus_source: Some(source),
+        }
+    } else {
+        let previous = if single {
+            last
+        } else {
+            united[united.len() - 2]
+        };
+        let previous_end = if single { last.end - TAU } else { previous.end };
+        Gammas {
+            gamma_plus: TAU - previous_end,
+            gamma_minus: -exit_right,
+            situation: Situation::Conflict { exit: Turn::Right },
+            plus_source: Some(previous.end_source),
+            minus_source: Some(last.start_source),
+        }
+    }
+}
