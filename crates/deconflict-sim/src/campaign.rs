@@ -110,7 +110,7 @@ pub enum VariantSpec {
         name: String,
         /// τ, s, or "infinite" (default 2π/u_max).
         horizon: Option<HorizonSpec>,
-        /// Keep full cones within turning reach (default true).
+        /// Keep full cones within turning reach (default false).
         near_field: Option<bool>,
         /// "shared-sense" (default) or "nearest".
         exit: Option<ExitSpec>,

@@ -57,7 +57,7 @@ pub enum ExitSpec {
 pub struct LiveSpec {
     /// τ, s, or "infinite" (default 2π/u_max).
     pub horizon: Option<HorizonSpec>,
-    /// Keep full cones within turning reach (default true).
+    /// Keep full cones within turning reach (default false).
     pub near_field: Option<bool>,
     /// "shared-sense" (default) or "nearest".
     pub exit: Option<ExitSpec>,

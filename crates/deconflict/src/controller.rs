@@ -82,6 +82,8 @@ pub struct Controller {
     /// Cones of the last call under `params.live` (empty for the paper's law).
     live_arcs: Vec<TaggedArc>,
     live_united: Vec<UnitedArc>,
+    /// What the last call sensed, kept for the surrounded fallback of the live law.
+    live_sensed: Vec<(VehicleState, f64, usize)>,
 }
 
 impl Controller {
@@ -97,6 +99,7 @@ impl Controller {
             outside: Vec::new(),
             live_arcs: Vec::new(),
             live_united: Vec::new(),
+            live_sensed: Vec::new(),
         })
     }
 
@@ -285,6 +288,7 @@ impl Controller {
         self.own_heading = own.heading;
         self.cones.clear();
         self.live_arcs.clear();
+        self.live_sensed.clear();
         Ok(())
     }
 
@@ -310,6 +314,7 @@ impl Controller {
                 })
             },
         );
+        self.live_sensed.push((*other, d_sep, index));
         usize::from((other.position - own.position).length_squared() < d_sep * d_sep)
     }
 
@@ -323,6 +328,40 @@ impl Controller {
     ) -> Result<Decision, Error> {
         let (u_desired_sat, desired_limited) = self.params.saturate_desired(u_desired)?;
         let mut gammas = united_gammas(own.heading, &self.live_arcs, &mut self.live_united);
+        // Surrounded: no heading is free of the conflicts within τ. Look for the heading that
+        // stays clear longest instead of turning left blindly: drop the widening, then the
+        // near field and halve the horizon, until a free heading appears (at most six
+        // halvings, τ/64; past that the paper's tie-break stands).
+        let mut fallback = self.params.live;
+        let mut level = 0;
+        while gammas.situation == Situation::Surrounded && level < 8 {
+            let Some(tau) = fallback.horizon else { break };
+            if fallback.widening > 0.0 {
+                fallback.widening = 0.0;
+            } else {
+                fallback.near_field = false;
+                fallback.horizon = Some(tau * 0.5);
+            }
+            level += 1;
+            self.live_arcs.clear();
+            for &(other, d_sep, index) in &self.live_sensed {
+                let arcs = &mut self.live_arcs;
+                live_cone(
+                    own,
+                    &other,
+                    d_sep,
+                    self.params.u_max,
+                    &fallback,
+                    &mut |arc| {
+                        arcs.push(TaggedArc {
+                            arc,
+                            neighbour: index,
+                        })
+                    },
+                );
+            }
+            gammas = united_gammas(own.heading, &self.live_arcs, &mut self.live_united);
+        }
         if let Situation::Conflict { .. } = gammas.situation {
             gammas = conflict_gammas(&self.live_united, self.params.live.exit);
         }

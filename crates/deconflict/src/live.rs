@@ -79,12 +79,12 @@ impl Live {
     /// The `deconflict-live` method for a turn-rate limit `u_max` and band width `epsilon`
     /// (see `docs/beyond-the-paper.md`): horizon τ = 2π/u_max (the time of a full turn, twice
     /// the time it takes to reverse the heading, well above the 1/u_max the two-vehicle
-    /// argument needs), the near field, the shared sense with bias ½ rad, widening δ = ε.
+    /// argument needs), no near field, the shared sense with bias ½ rad, widening δ = ε.
     /// With u_max = 0 no horizon is set (no turn can resolve anything in finite time).
     pub fn recommended(u_max: f64, epsilon: f64) -> Live {
         Live {
             horizon: (u_max > 0.0).then(|| TAU / u_max),
-            near_field: true,
+            near_field: false,
             exit: Exit::SharedSense { bias: 0.5 },
             widening: epsilon,
         }

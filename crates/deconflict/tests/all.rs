@@ -21,6 +21,8 @@ mod control_function;
 mod gammas;
 #[path = "all/hot_path.rs"]
 mod hot_path;
+#[path = "all/live.rs"]
+mod live;
 #[path = "all/robustness.rs"]
 mod robustness;
 #[path = "all/symmetry.rs"]

@@ -1,0 +1,269 @@
+//! The `deconflict-live` options (`Live`) against ground truth: the horizon-truncated cone
+//! against Definition 2 truncated at τ and evaluated directly, widening as a bounded superset,
+//! the shared rotation sense, the surrounded fallback, and the limit τ → ∞ against the
+//! paper's law.
+//!
+//! Tolerances as in `cone_membership`: headings are compared only where the truth is
+//! unambiguous (`support::robust`, 1e-6 rad from any true edge and a margin above 1e-9).
+
+use std::f64::consts::{PI, TAU};
+
+use deconflict::{
+    live_cone, Controller, Exit, HeadingArc, Live, Params, Situation, Turn, VehicleState,
+};
+use proptest::prelude::*;
+
+use crate::support::{circle_distance, config, heading_grid, pair, robust};
+
+const SEED_TRUNCATED: u64 = 0x2026_0010;
+const SEED_WIDENED: u64 = 0x2026_0011;
+const SEED_LIMIT: u64 = 0x2026_0012;
+
+/// Only the horizon.
+fn horizon_only(tau: f64) -> Live {
+    Live {
+        horizon: Some(tau),
+        ..Live::PAPER
+    }
+}
+
+fn arcs_of(own: &VehicleState, other: &VehicleState, d_sep: f64, live: &Live) -> Vec<HeadingArc> {
+    let mut arcs = Vec::new();
+    live_cone(own, other, d_sep, 1.0, live, &mut |a| arcs.push(a));
+    arcs
+}
+
+fn contains(arcs: &[HeadingArc], psi: f64) -> bool {
+    arcs.iter().any(|a| a.width >= TAU || a.contains(psi))
+}
+
+/// Definition 2 truncated at τ, from scratch (plain floats): the margin
+/// (d_sep − min_{0<t≤τ} ‖r − w t‖)/d_sep for `own` flying `heading`; positive ⇔ conflict.
+fn truncated_margin(
+    own: &VehicleState,
+    heading: f64,
+    other: &VehicleState,
+    d: f64,
+    tau: f64,
+) -> f64 {
+    let (rx, ry) = (
+        other.position.x - own.position.x,
+        other.position.y - own.position.y,
+    );
+    let wx = own.speed * heading.cos() - other.speed * other.heading.cos();
+    let wy = own.speed * heading.sin() - other.speed * other.heading.sin();
+    let ww = wx * wx + wy * wy;
+    let t = if ww == 0.0 {
+        0.0
+    } else {
+        ((rx * wx + ry * wy) / ww).clamp(0.0, tau)
+    };
+    let (mx, my) = (rx - wx * t, ry - wy * t);
+    (d - (mx * mx + my * my).sqrt()) / d
+}
+
+proptest! {
+    #![proptest_config(config(2000, SEED_TRUNCATED))]
+
+    /// Every robustly decided heading of a pair outside d_sep is in the truncated cone iff the
+    /// pair, flying straight, comes within d_sep before τ.
+    #[test]
+    fn truncated_cone_is_definition2_within_the_horizon(
+        (own, other, d_sep, _speeds) in pair(1.0..8.0),
+        tau_per_distance in 0.02..4.0f64,
+        offset in 0.0..TAU,
+    ) {
+        // τ scaled to the time the pair needs to close the distance, so that every regime
+        // (cap far, cap cutting the cone, cap beyond the tangent points) is drawn.
+        let closing = (own.speed + other.speed).max(1e-3);
+        let dist = (other.position - own.position).length();
+        let tau = tau_per_distance * dist / closing;
+        let arcs = arcs_of(&own, &other, d_sep, &horizon_only(tau));
+        let margin = |psi: f64| truncated_margin(&own, psi, &other, d_sep, tau);
+        let mut compared = 0;
+        for psi in heading_grid(720, offset) {
+            if let Some(truth) = robust(margin, psi) {
+                compared += 1;
+                prop_assert_eq!(contains(&arcs, psi), truth, "heading {} arcs {:?} tau {}", psi, arcs, tau);
+            }
+        }
+        prop_assert!(compared >= 600, "only {} headings compared", compared);
+    }
+}
+
+proptest! {
+    #![proptest_config(config(1000, SEED_WIDENED))]
+
+    /// Widening by δ gives a superset of the conflicting headings that reaches no further
+    /// than δ from them.
+    #[test]
+    fn widening_is_a_superset_within_delta(
+        (own, other, d_sep, _speeds) in pair(1.0..8.0),
+        delta in 0.0..0.5f64,
+        tau in 0.5..20.0f64,
+    ) {
+        let plain = arcs_of(&own, &other, d_sep, &horizon_only(tau));
+        let widened = arcs_of(&own, &other, d_sep, &Live { widening: delta, ..horizon_only(tau) });
+        for psi in heading_grid(720, 0.3) {
+            if contains(&plain, psi) {
+                prop_assert!(contains(&widened, psi), "heading {} lost by widening", psi);
+            } else if contains(&widened, psi) {
+                let nearest = plain
+                    .iter()
+                    .flat_map(|a| [a.lo, a.hi()])
+                    .map(|edge| circle_distance(edge, psi))
+                    .fold(f64::INFINITY, f64::min);
+                prop_assert!(nearest <= delta + 1e-9, "heading {} is {} from the cone, δ = {}", psi, nearest, delta);
+            }
+        }
+    }
+
+    /// With a horizon far beyond any closest approach and no other option, the live path
+    /// (radian cones, reference union) decides like the paper's hot path.
+    #[test]
+    fn unbounded_horizon_is_the_papers_law(
+        (own, other, d_sep, _speeds) in pair(1.0..8.0),
+        (third, _, _, _) in pair(1.0..8.0),
+        u_desired in -1.0..1.0f64,
+    ) {
+        let others = [other, third];
+        let paper = Params { d_sep, ..Params::default() };
+        let live = paper.with_live(horizon_only(1e12)).unwrap();
+        let a = Controller::new(paper).unwrap().decide(&own, u_desired, &others).unwrap();
+        let b = Controller::new(live).unwrap().decide(&own, u_desired, &others).unwrap();
+        let near_tie = match a.gammas.situation {
+            Situation::Conflict { .. } => (a.gammas.gamma_plus + a.gammas.gamma_minus).abs() < 1e-6
+                || (a.gammas.gamma_plus.abs() - a.gammas.gamma_minus.abs()).abs() < 1e-6,
+            _ => false,
+        };
+        let near_edge = a.gammas.gamma_plus.abs() < 1e-6 || a.gammas.gamma_minus.abs() < 1e-6;
+        if !near_tie && !near_edge {
+            prop_assert_eq!(a.gammas.situation, b.gammas.situation);
+            prop_assert!((a.gammas.gamma_plus - b.gammas.gamma_plus).abs() < 1e-7, "{:?} vs {:?}", a, b);
+            prop_assert!((a.gammas.gamma_minus - b.gammas.gamma_minus).abs() < 1e-7, "{:?} vs {:?}", a, b);
+            // |ΔF| ≤ (4 u_max/ε)(|Δγ⁺| + |Δγ⁻|) (law.rs).
+            prop_assert!((a.u - b.u).abs() < 1e-4, "{:?} vs {:?}", a, b);
+        }
+    }
+}
+
+#[test]
+fn default_options_are_the_papers_law() {
+    assert!(Params::default().live.is_paper());
+    assert_eq!(Live::default(), Live::PAPER);
+}
+
+#[test]
+fn the_recommended_options_follow_u_max_and_epsilon() {
+    let live = Live::recommended(2.0, 0.2);
+    assert_eq!(live.horizon, Some(PI));
+    assert_eq!(live.widening, 0.2);
+    assert_eq!(live.exit, Exit::SharedSense { bias: 0.5 });
+    assert!(live.validate().is_ok());
+    assert_eq!(Live::recommended(0.0, 0.1).horizon, None);
+}
+
+#[test]
+fn bad_options_name_the_field() {
+    let p = Params::default();
+    for (live, field) in [
+        (horizon_only(0.0), "horizon"),
+        (horizon_only(f64::NAN), "horizon"),
+        (horizon_only(-1.0), "horizon"),
+        (
+            Live {
+                exit: Exit::SharedSense { bias: PI },
+                ..Live::PAPER
+            },
+            "bias",
+        ),
+        (
+            Live {
+                exit: Exit::SharedSense {
+                    bias: f64::INFINITY,
+                },
+                ..Live::PAPER
+            },
+            "bias",
+        ),
+        (
+            Live {
+                widening: -0.1,
+                ..Live::PAPER
+            },
+            "widening",
+        ),
+        (
+            Live {
+                widening: f64::NAN,
+                ..Live::PAPER
+            },
+            "widening",
+        ),
+    ] {
+        let err = p.with_live(live).unwrap_err();
+        assert_eq!(err.field, field, "{live:?}");
+        assert!(Controller::new(Params { live, ..p }).is_err());
+    }
+}
+
+/// One head-on neighbour straight ahead, offset so that the left exit is shorter than the
+/// right one by `advantage` (rad, in heading space).
+fn decide_exit(exit: Exit, advantage: f64) -> Turn {
+    let own = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
+    // With equal speeds and ψ_j = π the heading cone is (2b − 2α, 2b + 2α) for bearing b
+    // (eq. (21)): the right exit minus the left one is −4b.
+    let b = -advantage / 4.0;
+    let other = VehicleState::new(10.0 * b.cos(), 10.0 * b.sin(), PI, 1.0).unwrap();
+    let params = Params::default()
+        .with_live(Live {
+            exit,
+            ..Live::PAPER
+        })
+        .unwrap();
+    let d = Controller::new(params)
+        .unwrap()
+        .decide(&own, 0.0, &[other])
+        .unwrap();
+    match d.gammas.situation {
+        Situation::Conflict { exit } => exit,
+        s => panic!("expected a conflict, got {s:?}"),
+    }
+}
+
+#[test]
+fn the_shared_sense_turns_right_unless_left_is_clearly_shorter() {
+    let shared = Exit::SharedSense { bias: 0.5 };
+    assert_eq!(decide_exit(shared, 0.0), Turn::Right);
+    assert_eq!(decide_exit(shared, 0.4), Turn::Right);
+    assert_eq!(decide_exit(shared, 0.6), Turn::Left);
+    assert_eq!(decide_exit(shared, -0.3), Turn::Right);
+    // The paper's rule: the nearer exit, ties to the left.
+    assert_eq!(decide_exit(Exit::Nearest, 0.0), Turn::Left);
+    assert_eq!(decide_exit(Exit::Nearest, -0.3), Turn::Right);
+    assert_eq!(decide_exit(Exit::Nearest, 0.3), Turn::Left);
+}
+
+#[test]
+fn a_vehicle_surrounded_within_the_horizon_takes_the_heading_that_stays_clear_longest() {
+    // Eight vehicles on a ring of radius 5 fly toward the own vehicle: within τ = 2π every
+    // heading conflicts, within a shorter horizon the gaps between them open.
+    let own = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
+    let ring: Vec<VehicleState> = (0..8)
+        .map(|k| {
+            let bearing = k as f64 * TAU / 8.0;
+            VehicleState::new(5.0 * bearing.cos(), 5.0 * bearing.sin(), bearing + PI, 1.0).unwrap()
+        })
+        .collect();
+    let live = Live::recommended(1.0, 0.1);
+    let mut controller = Controller::new(Params::default().with_live(live).unwrap()).unwrap();
+    let d = controller.decide(&own, 0.0, &ring).unwrap();
+    assert_ne!(d.gammas.situation, Situation::Surrounded, "{d:?}");
+    assert!(d.u.is_finite() && d.u.abs() <= 1.0);
+    // Every heading is within the cones at the full horizon…
+    let mut all = Vec::new();
+    for other in &ring {
+        live_cone(&own, other, 2.0, 1.0, &live, &mut |a| all.push(a));
+    }
+    assert!(heading_grid(360, 0.01).all(|psi| contains(&all, psi)));
+}
