@@ -5,6 +5,7 @@ mod allocation;
 mod common;
 mod compare;
 mod determinism;
+mod live;
 mod metrics;
 mod paper;
 mod theorems;

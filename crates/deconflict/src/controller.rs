@@ -11,10 +11,11 @@ use crate::error::{check, Error};
 use crate::fast::{fast_gammas, push_cone, tagged, unite, Cones, FastArc, Neighbour};
 use crate::geometry::Vec2;
 use crate::law::{control_function_piece, Piece};
-use crate::live::{conflict_gammas, live_cone};
+use crate::live::{conflict_gammas, exits_left, live_cone, widened, Live};
 use crate::params::Params;
 use crate::state::VehicleState;
 use crate::union::{united_gammas, Gammas, Situation, TaggedArc, UnitedArc};
+use core::f64::consts::TAU;
 
 /// The turn rate to fly and why.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -81,6 +82,7 @@ pub struct Controller {
     outside: Vec<u32>,
     /// Cones of the last call under `params.live` (empty for the paper's law).
     live_arcs: Vec<TaggedArc>,
+    live_widened: Vec<TaggedArc>,
     live_united: Vec<UnitedArc>,
     /// What the last call sensed, kept for the surrounded fallback of the live law.
     live_sensed: Vec<(VehicleState, f64, usize)>,
@@ -98,6 +100,7 @@ impl Controller {
             keys: Vec::new(),
             outside: Vec::new(),
             live_arcs: Vec::new(),
+            live_widened: Vec::new(),
             live_united: Vec::new(),
             live_sensed: Vec::new(),
         })
@@ -292,7 +295,7 @@ impl Controller {
         Ok(())
     }
 
-    /// Pushes the cone of one sensed vehicle under `params.live`; 1 if it is inside d_sep.
+    /// Records one sensed vehicle for the live law; 1 if it is inside d_sep.
     fn push_live(
         &mut self,
         own: &VehicleState,
@@ -300,26 +303,68 @@ impl Controller {
         d_sep: f64,
         index: usize,
     ) -> usize {
-        let arcs = &mut self.live_arcs;
-        live_cone(
-            own,
-            other,
-            d_sep,
-            self.params.u_max,
-            &self.params.live,
-            &mut |arc| {
-                arcs.push(TaggedArc {
-                    arc,
-                    neighbour: index,
-                })
-            },
-        );
         self.live_sensed.push((*other, d_sep, index));
         usize::from((other.position - own.position).length_squared() < d_sep * d_sep)
     }
 
-    /// γ± and F under `params.live`: the union of [`united_gammas`], the exit of
-    /// [`Live::exit`](crate::Live::exit).
+    /// The cones of the recorded vehicles under `live`, and γ± with the exit of
+    /// [`Live::exit`] taken from the cones widened by [`Live::widening`].
+    fn live_gammas(&mut self, own: &VehicleState, live: &Live) -> Gammas {
+        self.live_arcs.clear();
+        for &(other, d_sep, index) in &self.live_sensed {
+            let arcs = &mut self.live_arcs;
+            live_cone(own, &other, d_sep, self.params.u_max, live, &mut |arc| {
+                arcs.push(TaggedArc {
+                    arc,
+                    neighbour: index,
+                })
+            });
+        }
+        let truth = united_gammas(own.heading, &self.live_arcs, &mut self.live_united);
+        if live.widening == 0.0 || truth.situation == Situation::Surrounded {
+            return match truth.situation {
+                Situation::Conflict { .. } => {
+                    conflict_gammas(&self.live_united, exits_left(&self.live_united, live.exit))
+                }
+                _ => truth,
+            };
+        }
+        self.live_widened.clear();
+        self.live_widened
+            .extend(self.live_arcs.iter().map(|t| TaggedArc {
+                arc: widened(t.arc, live.widening),
+                neighbour: t.neighbour,
+            }));
+        let wide = united_gammas(own.heading, &self.live_widened, &mut self.live_united);
+        match (truth.situation, wide.situation) {
+            (_, Situation::Clear | Situation::Free) => wide,
+            (Situation::Conflict { .. }, Situation::Conflict { .. }) => {
+                conflict_gammas(&self.live_united, exits_left(&self.live_united, live.exit))
+            }
+            // In a margin only: leave away from the true cone, never across it. A true cone
+            // lies inside the widened arc on the right iff the free right turn γ⁺ to it is
+            // shorter than the widened arc's right exit (and likewise on the left).
+            (_, Situation::Conflict { .. }) => {
+                let last = self.live_united[self.live_united.len() - 1];
+                let cone_right = truth.gamma_plus < TAU - last.start;
+                let cone_left = truth.gamma_minus < last.end - TAU;
+                match (cone_right, cone_left) {
+                    (true, false) => conflict_gammas(&self.live_united, true),
+                    (false, true) => conflict_gammas(&self.live_united, false),
+                    // Pinned between true cones: the paper's F on them (Theorem 1's case).
+                    _ => truth,
+                }
+            }
+            // Widened, the cones cover every heading: leave or keep to the true ones.
+            (Situation::Conflict { .. }, _) => {
+                united_gammas(own.heading, &self.live_arcs, &mut self.live_united);
+                conflict_gammas(&self.live_united, exits_left(&self.live_united, live.exit))
+            }
+            _ => truth,
+        }
+    }
+
+    /// γ± and F under `params.live`.
     fn finish_live(
         &mut self,
         own: &VehicleState,
@@ -327,43 +372,20 @@ impl Controller {
         separation_violations: usize,
     ) -> Result<Decision, Error> {
         let (u_desired_sat, desired_limited) = self.params.saturate_desired(u_desired)?;
-        let mut gammas = united_gammas(own.heading, &self.live_arcs, &mut self.live_united);
+        let mut live = self.params.live;
+        let mut gammas = self.live_gammas(own, &live);
         // Surrounded: no heading is free of the conflicts within τ. Look for the heading that
-        // stays clear longest instead of turning left blindly: drop the widening, then the
-        // near field and halve the horizon, until a free heading appears (at most six
-        // halvings, τ/64; past that the paper's tie-break stands).
-        let mut fallback = self.params.live;
-        let mut level = 0;
-        while gammas.situation == Situation::Surrounded && level < 8 {
-            let Some(tau) = fallback.horizon else { break };
-            if fallback.widening > 0.0 {
-                fallback.widening = 0.0;
-            } else {
-                fallback.near_field = false;
-                fallback.horizon = Some(tau * 0.5);
+        // stays clear longest instead of turning left blindly: drop the near field and halve
+        // the horizon until a free heading appears (at most six halvings, τ/64; past that
+        // the paper's tie-break stands).
+        for _ in 0..6 {
+            let Some(tau) = live.horizon else { break };
+            if gammas.situation != Situation::Surrounded {
+                break;
             }
-            level += 1;
-            self.live_arcs.clear();
-            for &(other, d_sep, index) in &self.live_sensed {
-                let arcs = &mut self.live_arcs;
-                live_cone(
-                    own,
-                    &other,
-                    d_sep,
-                    self.params.u_max,
-                    &fallback,
-                    &mut |arc| {
-                        arcs.push(TaggedArc {
-                            arc,
-                            neighbour: index,
-                        })
-                    },
-                );
-            }
-            gammas = united_gammas(own.heading, &self.live_arcs, &mut self.live_united);
-        }
-        if let Situation::Conflict { .. } = gammas.situation {
-            gammas = conflict_gammas(&self.live_united, self.params.live.exit);
+            live.near_field = false;
+            live.horizon = Some(0.5 * tau);
+            gammas = self.live_gammas(own, &live);
         }
         let (u, piece) = control_function_piece(
             gammas.gamma_plus,

@@ -59,7 +59,7 @@ pub use error::{Error, ErrorKind};
 pub use fast::Neighbour;
 pub use geometry::{wrap_to_pi, wrap_to_tau, HeadingArc, Vec2};
 pub use law::{control_function, control_function_piece, Piece};
-pub use live::{conflict_within, live_cone, Exit, Live};
+pub use live::{conflict_within, live_cone, widened, Exit, Live};
 pub use params::{Params, Saturation};
 pub use state::VehicleState;
 pub use union::{

@@ -9,7 +9,7 @@
 //! same way, any speeds; derivation in docs/beyond-the-paper.md):   τ ≥ 1/u_max
 //! near field (full cone kept):  ‖r‖ < d_sep + 2 (v_i + v_j)/u_max
 //! shared rotation sense: leave clockwise unless the anticlockwise exit is shorter by > b
-//! widening: every arc grown by δ on both sides (a superset of the conflicting headings)
+//! margin: cones widened by δ on both sides, never left across a true cone
 //! ```
 //!
 //! This module computes the cones; [`Controller`](crate::Controller) unites them and picks the
@@ -56,8 +56,12 @@ pub struct Live {
     pub near_field: bool,
     /// How a vehicle in conflict picks its exit. Default [`Exit::Nearest`] (the paper's).
     pub exit: Exit,
-    /// δ: every cone arc is widened by δ on both sides, rad. Default 0. Range: 0 ≤ δ < π.
-    /// Closes slivers of free gap narrower than 2δ, between which a vehicle can be pinned.
+    /// δ: margin, rad. The controller works on the cones widened by δ on both sides: F's band
+    /// starts δ before a true edge, a vehicle in conflict overshoots the edge by δ, and free
+    /// gaps narrower than 2δ, in which a vehicle can be pinned, count as cones. A heading in
+    /// a margin but in no true cone leaves by the side away from the true cone — never across
+    /// one; between true cones on both sides it keeps the paper's F on the true cones.
+    /// Default 0. Range: 0 ≤ δ < π.
     pub widening: f64,
 }
 
@@ -134,7 +138,8 @@ const MAX_CANDIDATES: usize = 12;
 
 /// The arcs of `other`'s cone as the options `live` see it, pushed into `out` (absolute
 /// headings): the paper's cone ([`heading_cone`]), truncated at the horizon unless the pair
-/// is inside d_sep or in the near field, then widened.
+/// is inside d_sep or in the near field. Widening is not applied here ([`widened`]): the
+/// controller uses the widened arcs only to pick and overshoot the exit of a conflict.
 ///
 /// The truncated cone is exact: its boundary headings are among the infinite cone's edges
 /// and the headings at which the relative velocity crosses the cap circle
@@ -170,23 +175,9 @@ pub fn live_cone(
     if cone.is_empty() {
         return;
     }
-    let widen = |arc: HeadingArc, out: &mut dyn FnMut(HeadingArc)| {
-        let width = arc.width + 2.0 * live.widening;
-        out(if width >= TAU {
-            HeadingArc {
-                lo: 0.0,
-                width: TAU,
-            }
-        } else {
-            HeadingArc {
-                lo: wrap_to_tau(arc.lo - live.widening),
-                width,
-            }
-        });
-    };
     let Some(tau) = truncate_at else {
         for &arc in cone.arcs() {
-            widen(arc, out);
+            out(arc);
         }
         return;
     };
@@ -245,16 +236,32 @@ pub fn live_cone(
             if first_arc.is_none() && arc.0 == candidates[0] {
                 first_arc = Some(arc);
             } else {
-                widen(arc_of(arc), out);
+                out(arc_of(arc));
             }
         }
     }
     match (open, first_arc) {
         // The arc open at the end continues into the one that started at the first candidate.
-        (Some((start, _)), Some((_, end))) => widen(arc_of((start, end + TAU)), out),
-        (Some(arc), None) => widen(arc_of(arc), out),
-        (None, Some(arc)) => widen(arc_of(arc), out),
+        (Some((start, _)), Some((_, end))) => out(arc_of((start, end + TAU))),
+        (Some(arc), None) => out(arc_of(arc)),
+        (None, Some(arc)) => out(arc_of(arc)),
         (None, None) => {}
+    }
+}
+
+/// `arc` grown by `delta` rad on both sides (the whole circle once it covers it).
+pub fn widened(arc: HeadingArc, delta: f64) -> HeadingArc {
+    let width = arc.width + 2.0 * delta;
+    if width >= TAU {
+        HeadingArc {
+            lo: 0.0,
+            width: TAU,
+        }
+    } else {
+        HeadingArc {
+            lo: wrap_to_tau(arc.lo - delta),
+            width,
+        }
     }
 }
 
@@ -266,16 +273,25 @@ fn arc_of((lo, hi): (f64, f64)) -> HeadingArc {
     }
 }
 
-/// γ± of a heading inside the last of `united` (the arc that contains the own heading,
-/// offset 2π, as `united_gammas` leaves it) when the exit is chosen by `exit`.
-pub(crate) fn conflict_gammas(united: &[UnitedArc], exit: Exit) -> Gammas {
+/// Whether a vehicle inside the last of `united` (the arc that contains the own heading,
+/// offset 2π, as `united_gammas` leaves it) leaves it to the left under `exit`.
+pub(crate) fn exits_left(united: &[UnitedArc], exit: Exit) -> bool {
     let last = united[united.len() - 1];
     let exit_left = last.end - TAU;
     let exit_right = TAU - last.start;
-    let go_left = match exit {
+    match exit {
         Exit::Nearest => exit_left <= exit_right + TIE_TOLERANCE,
         Exit::SharedSense { bias } => exit_right > exit_left + bias,
-    };
+    }
+}
+
+/// γ± of a heading inside the last of `united` leaving it to the left or to the right, by
+/// the rule of `united_gammas`: that side's γ is minus the turn to the edge, the other's the
+/// turn to the far end of the free gap beyond it (so γ⁺ + γ⁻ ≥ 0, eq. (29)).
+pub(crate) fn conflict_gammas(united: &[UnitedArc], go_left: bool) -> Gammas {
+    let last = united[united.len() - 1];
+    let exit_left = last.end - TAU;
+    let exit_right = TAU - last.start;
     let single = united.len() == 1;
     if go_left {
         let (gap_end, source) = if single {
