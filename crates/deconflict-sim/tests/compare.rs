@@ -8,8 +8,9 @@ use core::f64::consts::PI;
 use deconflict::{Neighbour, Params, VehicleState};
 use deconflict_sim::bench::neighbour_lists;
 use deconflict_sim::{
-    merge_dirs, read_results, run_campaign, solve_turn_qp, wilson_interval, Avoidance, Campaign,
-    Cbf, HeadingBands, Orca, Progress, Scratch, Shard, SplitMix64, TurnConstraint, RESULTS_FILE,
+    merge_dirs, read_results, results_header, run_campaign, solve_turn_qp, wilson_interval,
+    Avoidance, Campaign, Cbf, HeadingBands, Orca, Progress, Scratch, Shard, SplitMix64,
+    TurnConstraint, RESULTS_FILE,
 };
 
 fn quiet(_: Progress<'_>) {}
@@ -384,4 +385,44 @@ fn cbf_counts_infeasible_calls() {
         "turns right, away from a neighbour on the left: {}",
         c.u
     );
+}
+
+/// The rows of `text` (a results.csv) without the `run` column, which numbers runs across
+/// methods and so moves when a method is added, keyed for comparison.
+fn rows_without_run_index(text: &str) -> Vec<String> {
+    text.lines()
+        .skip(1)
+        .map(|line| line.split_once(',').expect("a run column").1.to_string())
+        .collect()
+}
+
+/// Adding `deconflict-live` leaves every other method's results as they were: the smoke
+/// campaign's rows of the methods that existed before it (golden file written by the build
+/// of commit c19a160, before the extension) are byte-identical, the run index aside.
+#[test]
+fn existing_methods_rows_are_unchanged_by_the_extension() {
+    let golden = include_str!("golden/smoke-results-c19a160.csv");
+    assert_eq!(
+        golden.lines().next().unwrap(),
+        results_header(),
+        "the results header changed"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    run_campaign(&smoke(), dir.path(), None, &quiet).unwrap();
+    let now = String::from_utf8(results(dir.path())).unwrap();
+    let before = rows_without_run_index(golden);
+    let kept: Vec<String> = rows_without_run_index(&now)
+        .into_iter()
+        .filter(|row| !row.starts_with("deconflict-live,"))
+        .collect();
+    assert_eq!(before.len(), kept.len());
+    for (b, k) in before.iter().zip(&kept) {
+        assert_eq!(b, k);
+    }
+    // And the new method is there, once per (family, n, seed).
+    let live = rows_without_run_index(&now)
+        .into_iter()
+        .filter(|row| row.starts_with("deconflict-live,"))
+        .count();
+    assert_eq!(live * 7, before.len());
 }

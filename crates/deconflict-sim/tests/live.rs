@@ -162,6 +162,8 @@ fn live_scenarios_are_deterministic_across_thread_counts() {
 
 #[test]
 fn live_keys_are_validated() {
+    // After the tested keys: a top-level key after a table header would belong to the table.
+    let generate = "[[generate]]\nkind = \"random_conflicted\"\nn = 3\nradius = 8.0\n";
     for (text, field) in [
         (
             "policy = \"deconflict-live\"\n[live]\nhorizon = 0.0",
@@ -193,7 +195,9 @@ fn live_keys_are_validated() {
         ),
         ("policy = \"orca\"\n[live]\nhorizon = 3.0", "live"),
     ] {
-        let err = Scenario::parse(text, "bad").unwrap_err().to_string();
+        let err = Scenario::parse(&format!("{text}\n{generate}"), "bad")
+            .unwrap_err()
+            .to_string();
         assert!(err.contains(field), "{text:?}: {err}");
     }
 }

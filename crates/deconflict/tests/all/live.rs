@@ -1,7 +1,7 @@
 //! The `deconflict-live` options (`Live`) against ground truth: the horizon-truncated cone
-//! against Definition 2 truncated at τ and evaluated directly, widening as a bounded superset,
-//! the shared rotation sense, the surrounded fallback, and the limit τ → ∞ against the
-//! paper's law.
+//! against Definition 2 truncated at τ and evaluated directly, condition (38) at the true
+//! edges with the margin, the shared rotation sense, the surrounded fallback, and the limit
+//! τ → ∞ against the paper's law.
 //!
 //! Tolerances as in `cone_membership`: headings are compared only where the truth is
 //! unambiguous (`support::robust`, 1e-6 rad from any true edge and a margin above 1e-9).
@@ -16,7 +16,7 @@ use proptest::prelude::*;
 use crate::support::{circle_distance, config, heading_grid, pair, robust};
 
 const SEED_TRUNCATED: u64 = 0x2026_0010;
-const SEED_WIDENED: u64 = 0x2026_0011;
+const SEED_MARGIN: u64 = 0x2026_0011;
 const SEED_LIMIT: u64 = 0x2026_0012;
 
 /// Only the horizon.
@@ -92,31 +92,52 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(config(1000, SEED_WIDENED))]
+    #![proptest_config(config(1000, SEED_MARGIN))]
 
-    /// Widening by δ gives a superset of the conflicting headings that reaches no further
-    /// than δ from them.
+    /// Condition (38) at the true edges, for the recommended options (horizon, shared sense,
+    /// margin δ = ε): a heading just outside a true cone on its counter-clockwise side is
+    /// never turned right (u ≥ 0), one just outside its clockwise side never left — the margin
+    /// is left away from the true cone, not across it. Tolerance: the heading is 1e-7 rad off
+    /// the edge, where F may differ from its value on the edge by (4 u_max/ε)·1e-7 (law.rs).
     #[test]
-    fn widening_is_a_superset_within_delta(
+    fn margins_are_never_left_across_a_true_cone(
         (own, other, d_sep, _speeds) in pair(1.0..8.0),
+        u_desired in -1.0..1.0f64,
         delta in 0.0..0.5f64,
-        tau in 0.5..20.0f64,
     ) {
-        let plain = arcs_of(&own, &other, d_sep, &horizon_only(tau));
-        let widened = arcs_of(&own, &other, d_sep, &Live { widening: delta, ..horizon_only(tau) });
-        for psi in heading_grid(720, 0.3) {
-            if contains(&plain, psi) {
-                prop_assert!(contains(&widened, psi), "heading {} lost by widening", psi);
-            } else if contains(&widened, psi) {
-                let nearest = plain
-                    .iter()
-                    .flat_map(|a| [a.lo, a.hi()])
-                    .map(|edge| circle_distance(edge, psi))
-                    .fold(f64::INFINITY, f64::min);
-                prop_assert!(nearest <= delta + 1e-9, "heading {} is {} from the cone, δ = {}", psi, nearest, delta);
+        let live = Live { widening: delta, ..Live::recommended(1.0, 0.1) };
+        let truth = arcs_of(&own, &other, d_sep, &live);
+        let params = Params { d_sep, ..Params::default() }.with_live(live).unwrap();
+        let mut controller = Controller::new(params).unwrap();
+        let tol = 4.0 / 0.1 * 1e-7 + 1e-12;
+        for arc in truth.iter().filter(|a| a.width < TAU - 1e-6) {
+            for (heading, sign) in [(arc.hi() + 1e-7, 1.0), (arc.lo - 1e-7, -1.0)] {
+                if contains(&truth, heading) {
+                    continue;
+                }
+                let d = controller.decide(&own.with_heading(heading), u_desired, &[other]).unwrap();
+                prop_assert!(sign * d.u >= -tol, "heading {} beside {:?}: {:?}", heading, arc, d);
             }
         }
     }
+
+    /// `widened` grows an arc by δ on both sides, up to the whole circle.
+    #[test]
+    fn widened_arcs_grow_by_delta(lo in 0.0..TAU, width in 0.01..TAU, delta in 0.0..3.0f64) {
+        let arc = HeadingArc { lo, width };
+        let w = deconflict::widened(arc, delta);
+        if width + 2.0 * delta >= TAU {
+            prop_assert_eq!(w.width, TAU);
+        } else {
+            prop_assert!((w.width - width - 2.0 * delta).abs() < 1e-12);
+            prop_assert!(circle_distance(w.lo, lo - delta) < 1e-12);
+        }
+    }
+
+}
+
+proptest! {
+    #![proptest_config(config(1000, SEED_LIMIT))]
 
     /// With a horizon far beyond any closest approach and no other option, the live path
     /// (radian cones, reference union) decides like the paper's hot path.
