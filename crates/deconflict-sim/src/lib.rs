@@ -56,7 +56,9 @@ pub use paper::{
     RunEvidence, SeedRun,
 };
 pub use policy::{fly_desired, Avoidance, Command, Deconflict, NoAvoidance, Scratch, Sensing};
-pub use record::{push_f64, ParamsRecord, Recording, RunSummary, TrajectoryCsv, VehicleSeries};
+pub use record::{
+    push_f64, LiveRecord, ParamsRecord, Recording, RunSummary, TrajectoryCsv, VehicleSeries,
+};
 pub use rng::SplitMix64;
 pub use scenario::{policy_by_name, DesiredSpec, GeneratorSpec, Scenario, ScenarioFile};
 pub use snapshot::{parse_snapshot, read_snapshot, snapshot_vehicles, SnapshotRow};

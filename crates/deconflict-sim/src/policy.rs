@@ -94,6 +94,12 @@ pub trait Avoidance: Send + Sync + core::fmt::Debug {
         dt: f64,
     ) -> Result<Command, Error>;
 
+    /// The extension's options, for a policy that flies `deconflict-live` (recorded in
+    /// `metrics.json`); `None` for every other policy.
+    fn live(&self) -> Option<deconflict::Live> {
+        None
+    }
+
     /// [`Avoidance::command_sensing`] on a list of the sensed vehicles alone.
     fn command(
         &self,

@@ -211,6 +211,37 @@ pub struct ParamsRecord {
     pub right_fraction: Option<f64>,
 }
 
+/// The options of `deconflict-live` as recorded (`docs/beyond-the-paper.md`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LiveRecord {
+    /// τ, s; `None`: infinite (the paper's Definition 2).
+    pub horizon: Option<f64>,
+    /// Full cones kept within turning reach.
+    pub near_field: bool,
+    /// "nearest" or "shared-sense".
+    pub exit: &'static str,
+    /// Bias of the shared sense, rad.
+    pub bias: Option<f64>,
+    /// Margin δ, rad.
+    pub widening: f64,
+}
+
+impl From<deconflict::Live> for LiveRecord {
+    fn from(live: deconflict::Live) -> Self {
+        let (exit, bias) = match live.exit {
+            deconflict::Exit::SharedSense { bias } => ("shared-sense", Some(bias)),
+            _ => ("nearest", None),
+        };
+        LiveRecord {
+            horizon: live.horizon,
+            near_field: live.near_field,
+            exit,
+            bias,
+            widening: live.widening,
+        }
+    }
+}
+
 /// Everything a finished run measured, as written to `metrics.json`. Contains no wall-clock
 /// time, so it is byte-identical across runs and thread counts.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -231,6 +262,9 @@ pub struct RunSummary {
     pub sensing_range: Option<f64>,
     /// Controller parameters.
     pub params: ParamsRecord,
+    /// The options of `deconflict-live` (absent for every other policy).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub live: Option<LiveRecord>,
     /// Closest distance between any two vehicle centres, units (`null` if no pair ever
     /// sensed each other).
     pub min_separation: Option<f64>,
@@ -289,6 +323,7 @@ impl RunSummary {
                 saturation,
                 right_fraction,
             },
+            live: world.policy_live().map(LiveRecord::from),
             min_separation: min.map(|s| s.distance),
             min_separation_pair: min.map(|s| s.pair),
             min_separation_time: min.map(|s| s.time),

@@ -119,6 +119,10 @@ impl Avoidance for DeconflictLive {
         "deconflict-live"
     }
 
+    fn live(&self) -> Option<Live> {
+        Some(self.live)
+    }
+
     fn command_sensing(
         &self,
         scratch: &mut Scratch,

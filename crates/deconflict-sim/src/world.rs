@@ -598,6 +598,11 @@ impl World {
         self.policy.name()
     }
 
+    /// The options of the policy if it is `deconflict-live`.
+    pub fn policy_live(&self) -> Option<deconflict::Live> {
+        self.policy.live()
+    }
+
     /// Metrics so far.
     pub fn metrics(&self) -> &Metrics {
         &self.metrics

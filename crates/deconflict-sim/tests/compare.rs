@@ -426,3 +426,20 @@ fn existing_methods_rows_are_unchanged_by_the_extension() {
         .count();
     assert_eq!(live * 7, before.len());
 }
+
+/// Every committed campaign file parses and validates (they are not all run by the tests).
+#[test]
+fn committed_campaign_files_are_valid() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../campaigns");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let campaign =
+                Campaign::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert!(!campaign.runs().is_empty());
+            checked += 1;
+        }
+    }
+    assert!(checked >= 5, "only {checked} campaign files found");
+}

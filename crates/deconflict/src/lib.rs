@@ -28,6 +28,23 @@
 //! # Ok::<(), deconflict::Error>(())
 //! ```
 //!
+//! **`deconflict-live`**, an extension that gets dense traffic home (finite look-ahead,
+//! a rotation sense shared by all vehicles, a margin; `docs/beyond-the-paper.md`), is one
+//! call away and off by default — [`Params::default`] is the paper's law, bit for bit:
+//!
+//! ```
+//! use deconflict::{Controller, Params, Situation, Turn, VehicleState};
+//!
+//! let mut controller = Controller::new(Params::default().deconflict_live())?;
+//! let own = VehicleState::new(0.0, 0.0, 0.0, 1.0)?;
+//! let other = VehicleState::new(5.0, 0.0, std::f64::consts::PI, 1.0)?;
+//! let decision = controller.decide(&own, 0.0, &[other])?;
+//! // Head-on within the horizon τ = 2π/u_max: everyone leaves by the right.
+//! assert_eq!(decision.gammas.situation, Situation::Conflict { exit: Turn::Right });
+//! assert_eq!(decision.u, -1.0);
+//! # Ok::<(), deconflict::Error>(())
+//! ```
+//!
 //! Beyond the paper: any speeds v_i, v_j ≥ 0 (v_j = 0 is a static obstacle), a separation per
 //! pair ([`Controller::decide_with`]), and defined behaviour inside d_sep (see [`heading_cone`]).
 //! Where the printed paper is loose or wrong the code says so next to the equation number;

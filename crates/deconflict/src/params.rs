@@ -82,6 +82,16 @@ impl Params {
         Ok(params)
     }
 
+    /// The same parameters with the recommended options of `deconflict-live` for their u_max
+    /// and ε ([`Live::recommended`]): the extension in one call,
+    /// `Controller::new(Params::default().deconflict_live())`.
+    pub fn deconflict_live(self) -> Self {
+        Params {
+            live: Live::recommended(self.u_max, self.epsilon),
+            ..self
+        }
+    }
+
     /// The same parameters with the extension's options `live` (validated).
     pub fn with_live(self, live: Live) -> Result<Self, Error> {
         let params = Params { live, ..self };
