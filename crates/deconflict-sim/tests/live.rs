@@ -4,7 +4,9 @@
 
 use core::f64::consts::{PI, TAU};
 
-use deconflict::{is_conflict, theorem2_min_separation, Params, Vec2, VehicleState};
+use deconflict::{
+    is_conflict, live_min_separation, theorem2_min_separation, Params, Vec2, VehicleState,
+};
 use deconflict_sim::{
     Avoidance, DeconflictLive, PathFollowing, Scenario, SplitMix64, Waypoints, World,
 };
@@ -32,12 +34,14 @@ fn closest_pair(a: VehicleState, b: VehicleState, duration: f64) -> f64 {
     closest
 }
 
-/// The two-vehicle claim of docs/beyond-the-paper.md: from d_min of Theorem 2 (eq. (40)),
-/// every bearing and every pair of headings on a 30° grid, equal speeds, no collision (the
-/// separation is checked at every step of Δt = 0.01 s, as for the paper's law).
+/// The two-vehicle claim of docs/beyond-the-paper.md: from the extension's d_min
+/// (`live_min_separation`, eq. (40) widened for the shared sense), every bearing and every
+/// pair of headings on a 30° grid, equal speeds, no collision (the separation is checked at
+/// every step of Δt = 0.01 s, as for the paper's law).
 #[test]
 fn two_vehicles_from_every_bearing_at_d_min_never_collide() {
-    let d_min = theorem2_min_separation(1.0, 1.0, 2.0).unwrap();
+    let params = Params::default();
+    let d_min = live_min_separation(1.0, 1.0, 2.0, &params.deconflict_live().live).unwrap();
     let start = 1.01 * d_min;
     let n = 12;
     let mut worst = f64::INFINITY;

@@ -65,7 +65,7 @@ mod params;
 mod state;
 mod union;
 
-pub use bound::theorem2_min_separation;
+pub use bound::{live_min_separation, theorem2_min_separation};
 pub use cone::{heading_cone, Cone};
 pub use conflict::{
     closest_approach, closest_approach_relative, cone_angles, conflict_relative, is_collision,

@@ -288,3 +288,22 @@ fn a_vehicle_surrounded_within_the_horizon_takes_the_heading_that_stays_clear_lo
     }
     assert!(heading_grid(360, 0.01).all(|psi| contains(&all, psi)));
 }
+
+#[test]
+fn the_live_two_vehicle_bound_extends_eq_40() {
+    let paper = deconflict::theorem2_min_separation(1.0, 1.0, 2.0).unwrap();
+    let nearest = Live {
+        exit: Exit::Nearest,
+        ..Live::recommended(1.0, 0.1)
+    };
+    assert_eq!(
+        deconflict::live_min_separation(1.0, 1.0, 2.0, &nearest).unwrap(),
+        paper
+    );
+    let shared =
+        deconflict::live_min_separation(1.0, 1.0, 2.0, &Live::recommended(1.0, 0.1)).unwrap();
+    // ρ = 2, s = sin(1/8): 2s + √(4s² + 12).
+    let s = 0.125f64.sin();
+    assert!((shared - (2.0 * s + (4.0 * s * s + 12.0).sqrt())).abs() < 1e-12);
+    assert!(shared > paper && shared < 1.1 * paper);
+}
