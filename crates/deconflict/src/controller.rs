@@ -372,6 +372,14 @@ impl Controller {
         separation_violations: usize,
     ) -> Result<Decision, Error> {
         let (u_desired_sat, desired_limited) = self.params.saturate_desired(u_desired)?;
+        // Room for the most arcs k vehicles can give (as `reserve` does for the hot path), so
+        // that buffer sizes depend on the largest k seen, not on each call's geometry.
+        let arcs = 4 * self.live_sensed.len();
+        for buffer in [&mut self.live_arcs, &mut self.live_widened] {
+            buffer.reserve(arcs.saturating_sub(buffer.len()));
+        }
+        self.live_united
+            .reserve(arcs.saturating_sub(self.live_united.len()));
         let mut live = self.params.live;
         let mut gammas = self.live_gammas(own, &live);
         // Surrounded: no heading is free of the conflicts within τ. Look for the heading that

@@ -307,3 +307,43 @@ fn the_live_two_vehicle_bound_extends_eq_40() {
     assert!((shared - (2.0 * s + (4.0 * s * s + 12.0).sqrt())).abs() < 1e-12);
     assert!(shared > paper && shared < 1.1 * paper);
 }
+
+/// Once its buffers have grown to the largest neighbour count, the live law does not
+/// allocate, conflicted, free, surrounded (fallback) or not.
+#[test]
+fn live_control_calls_do_not_allocate_in_steady_state() {
+    let own = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
+    let others: Vec<VehicleState> = (0..24)
+        .map(|k| {
+            let bearing = k as f64 * TAU / 24.0 + 0.1;
+            let dist = 3.0 + (k % 5) as f64;
+            VehicleState::new(
+                dist * bearing.cos(),
+                dist * bearing.sin(),
+                bearing + 2.9,
+                1.0,
+            )
+            .unwrap()
+        })
+        .collect();
+    let mut controller = Controller::new(Params::default().deconflict_live()).unwrap();
+    controller.decide(&own, 0.0, &others).unwrap();
+    let mut situations = Vec::with_capacity(100); // allocated before counting
+    let before = crate::support::allocations_on_this_thread();
+    for k in 0..=others.len() {
+        for heading in [0.3, 2.0, 4.0] {
+            let d = controller
+                .decide(&own.with_heading(heading), 0.1, &others[..k])
+                .unwrap();
+            situations.push(d.gammas.situation.name());
+        }
+    }
+    let after = crate::support::allocations_on_this_thread();
+    assert_eq!(after - before, 0, "allocations in steady-state live calls");
+    situations.sort_unstable();
+    situations.dedup();
+    assert!(
+        situations.len() >= 3,
+        "too few cases exercised: {situations:?}"
+    );
+}
