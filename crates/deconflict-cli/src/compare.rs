@@ -192,6 +192,9 @@ fn live_toml(live: &deconflict::Live) -> String {
         deconflict::Exit::SharedSense { bias } => {
             format!("exit = \"shared-sense\"\nbias = {bias:?}")
         }
+        deconflict::Exit::PairSense { bias } => {
+            format!("exit = \"pair-sense\"\nbias = {bias:?}")
+        }
         _ => "exit = \"nearest\"".to_string(),
     };
     format!(

@@ -1,12 +1,15 @@
 //! Two-vehicle encounters from every bearing and pair of headings, at a list of starting
-//! distances: the closest approach over the grid for the paper's law and `deconflict-live`
-//! (the evidence behind the two-vehicle bounds of docs/beyond-the-paper.md).
+//! distances: the collisions and closest approach over the grid for the paper's law,
+//! `deconflict-live` and `deconflict-live` with `exit = "pair-sense"` (the evidence behind the
+//! two-vehicle results of docs/beyond-the-paper.md).
 //!
 //! ```text
 //! cargo run --release -p deconflict-sim --example live_encounters [STEP_DEG] [SPEED_J]
 //! ```
 //! STEP_DEG (default 10) is the grid step of the bearing and both headings; SPEED_J (default 1)
-//! the second vehicle's speed (the first flies at 1). Both follow the paper's path-following
+//! the second vehicle's speed (the first flies at 1). With a third argument DISTANCE only that
+//! starting distance is flown, and every encounter in which `deconflict-live` collides is
+//! printed (bearing, headings in degrees, closest approach). Both follow the paper's path-following
 //! desired controller (eq. (43)) along their initial heading line.
 
 use core::f64::consts::TAU;
@@ -51,10 +54,24 @@ fn main() {
     let speed_j: f64 = args.get(2).map_or(1.0, |s| s.parse().expect("SPEED_J"));
     let n = (360.0 / step).round() as usize;
     let live = DeconflictLive::recommended(&Params::default());
+    let pair = DeconflictLive {
+        live: deconflict::Live {
+            exit: deconflict::Exit::PairSense { bias: 0.5 },
+            ..live.live
+        },
+    };
     println!("live options: {:?}", live.live);
-    println!("distance | paper: collisions / encounters, closest | live: collisions, closest");
-    for distance in [3.0, 3.25, 3.5, 3.75, 4.0, 4.5, 5.0, 6.0, 8.0] {
+    println!(
+        "distance | paper: collisions / encounters, closest | live: collisions, closest | pair-sense: collisions, closest"
+    );
+    let only: Option<f64> = args.get(3).map(|s| s.parse().expect("DISTANCE"));
+    let distances = match only {
+        Some(d) => vec![d],
+        None => vec![3.0, 3.25, 3.5, 3.75, 4.0, 4.5, 5.0, 6.0, 8.0],
+    };
+    for distance in distances {
         let (mut paper, mut ours) = ((0, f64::INFINITY), (0, f64::INFINITY));
+        let mut paired = (0, f64::INFINITY);
         let mut total = 0;
         for kb in 0..n {
             let bearing = kb as f64 * TAU / n as f64;
@@ -69,14 +86,25 @@ fn main() {
                     paper.0 += usize::from(c < 2.0);
                     paper.1 = paper.1.min(c);
                     let c = closest(Box::new(live), a, b);
+                    if only.is_some() && c < 2.0 {
+                        println!(
+                            "  collides: bearing {:.0}°, headings {:.0}° and {:.0}°, closest {c:.4}",
+                            bearing.to_degrees(),
+                            a.heading.to_degrees(),
+                            b.heading.to_degrees()
+                        );
+                    }
                     ours.0 += usize::from(c < 2.0);
                     ours.1 = ours.1.min(c);
+                    let c = closest(Box::new(pair), a, b);
+                    paired.0 += usize::from(c < 2.0);
+                    paired.1 = paired.1.min(c);
                 }
             }
         }
         println!(
-            "{distance:8.2} | {:5} / {total}, {:.4} | {:5}, {:.4}",
-            paper.0, paper.1, ours.0, ours.1
+            "{distance:8.2} | {:5} / {total}, {:.4} | {:5}, {:.4} | {:5}, {:.4}",
+            paper.0, paper.1, ours.0, ours.1, paired.0, paired.1
         );
     }
 }

@@ -112,7 +112,7 @@ pub enum VariantSpec {
         horizon: Option<HorizonSpec>,
         /// Keep full cones within turning reach (default false).
         near_field: Option<bool>,
-        /// "shared-sense" (default) or "nearest".
+        /// "shared-sense" (default), "pair-sense" or "nearest".
         exit: Option<ExitSpec>,
         /// Bias of the shared sense, rad (default 0.5).
         bias: Option<NonNegative>,

@@ -48,6 +48,8 @@ pub enum ExitSpec {
     Nearest,
     /// The shared rotation sense (see [`Exit::SharedSense`]).
     SharedSense,
+    /// The sense of the most urgent pair (see [`Exit::PairSense`]).
+    PairSense,
 }
 
 /// The options of `deconflict-live` as written; every key optional, defaults from
@@ -59,7 +61,7 @@ pub struct LiveSpec {
     pub horizon: Option<HorizonSpec>,
     /// Keep full cones within turning reach (default false).
     pub near_field: Option<bool>,
-    /// "shared-sense" (default) or "nearest".
+    /// "shared-sense" (default), "pair-sense" or "nearest".
     pub exit: Option<ExitSpec>,
     /// Bias of the shared sense, rad, in [0, π) (default 0.5).
     pub bias: Option<NonNegative>,
@@ -80,7 +82,7 @@ impl LiveSpec {
             live.near_field = near;
         }
         let default_bias = match live.exit {
-            Exit::SharedSense { bias } => bias,
+            Exit::SharedSense { bias } | Exit::PairSense { bias } => bias,
             _ => 0.5,
         };
         match (self.exit, self.bias) {
@@ -91,11 +93,23 @@ impl LiveSpec {
                 ))
             }
             (Some(ExitSpec::Nearest), None) => live.exit = Exit::Nearest,
-            (_, bias) => {
+            (Some(ExitSpec::PairSense), bias) => {
+                live.exit = Exit::PairSense {
+                    bias: bias.map_or(default_bias, |b| b.0),
+                }
+            }
+            (Some(ExitSpec::SharedSense), bias) => {
                 live.exit = Exit::SharedSense {
                     bias: bias.map_or(default_bias, |b| b.0),
                 }
             }
+            (None, Some(b)) => {
+                live.exit = match live.exit {
+                    Exit::PairSense { .. } => Exit::PairSense { bias: b.0 },
+                    _ => Exit::SharedSense { bias: b.0 },
+                }
+            }
+            (None, None) => {}
         }
         if let Some(w) = self.widening {
             live.widening = w.0;

@@ -218,7 +218,7 @@ pub struct LiveRecord {
     pub horizon: Option<f64>,
     /// Full cones kept within turning reach.
     pub near_field: bool,
-    /// "nearest" or "shared-sense".
+    /// "nearest", "shared-sense" or "pair-sense".
     pub exit: &'static str,
     /// Bias of the shared sense, rad.
     pub bias: Option<f64>,
@@ -230,6 +230,7 @@ impl From<deconflict::Live> for LiveRecord {
     fn from(live: deconflict::Live) -> Self {
         let (exit, bias) = match live.exit {
             deconflict::Exit::SharedSense { bias } => ("shared-sense", Some(bias)),
+            deconflict::Exit::PairSense { bias } => ("pair-sense", Some(bias)),
             _ => ("nearest", None),
         };
         LiveRecord {

@@ -11,7 +11,7 @@ use crate::error::{check, Error};
 use crate::fast::{fast_gammas, push_cone, tagged, unite, Cones, FastArc, Neighbour};
 use crate::geometry::Vec2;
 use crate::law::{control_function_piece, Piece};
-use crate::live::{conflict_gammas, exits_left, live_cone, widened, Live};
+use crate::live::{conflict_gammas, exits_left, live_cone, pair_sense_left, widened, Exit, Live};
 use crate::params::Params;
 use crate::state::VehicleState;
 use crate::union::{united_gammas, Gammas, Situation, TaggedArc, UnitedArc};
@@ -321,10 +321,17 @@ impl Controller {
             });
         }
         let truth = united_gammas(own.heading, &self.live_arcs, &mut self.live_united);
+        // The exit of a true conflict: by the union's exits, or by the most urgent pair.
+        let pair_left = match live.exit {
+            Exit::PairSense { bias } => pair_sense_left(own, &self.live_sensed, bias),
+            _ => None,
+        };
+        let exit_left =
+            |united: &[UnitedArc]| pair_left.unwrap_or_else(|| exits_left(united, live.exit));
         if live.widening == 0.0 || truth.situation == Situation::Surrounded {
             return match truth.situation {
                 Situation::Conflict { .. } => {
-                    conflict_gammas(&self.live_united, exits_left(&self.live_united, live.exit))
+                    conflict_gammas(&self.live_united, exit_left(&self.live_united))
                 }
                 _ => truth,
             };
@@ -339,7 +346,7 @@ impl Controller {
         match (truth.situation, wide.situation) {
             (_, Situation::Clear | Situation::Free) => wide,
             (Situation::Conflict { .. }, Situation::Conflict { .. }) => {
-                conflict_gammas(&self.live_united, exits_left(&self.live_united, live.exit))
+                conflict_gammas(&self.live_united, exit_left(&self.live_united))
             }
             // In a margin only: leave away from the true cone, never across it. A true cone
             // lies inside the widened arc on the right iff the free right turn γ⁺ to it is
@@ -358,7 +365,7 @@ impl Controller {
             // Widened, the cones cover every heading: leave or keep to the true ones.
             (Situation::Conflict { .. }, _) => {
                 united_gammas(own.heading, &self.live_arcs, &mut self.live_united);
-                conflict_gammas(&self.live_united, exits_left(&self.live_united, live.exit))
+                conflict_gammas(&self.live_united, exit_left(&self.live_united))
             }
             _ => truth,
         }

@@ -40,6 +40,17 @@ pub enum Exit {
         /// How much longer (rad) the clockwise exit may be before the vehicle goes left.
         bias: f64,
     },
+    /// The sense of the most urgent conflict, which both vehicles of that pair compute alike
+    /// (any speeds): the pair's β = ∠(v_i − v_j) − ∠r_ij (eq. (12)) is the same seen from
+    /// either vehicle, and so is its time to entry. Leave anticlockwise (left) if β > b/4 —
+    /// the side eq. (25) assigns to β ≥ 0, rotating the relative velocity away from r —
+    /// else clockwise, the shared convention near a tie. With equal speeds and one neighbour
+    /// this is [`Exit::SharedSense`] with the same `bias` (the heading cone is the velocity
+    /// cone doubled, so its exits differ by 4β). Range: 0 ≤ `bias` < π.
+    PairSense {
+        /// The tie band, rad in heading space: |β| ≤ bias/4 goes right.
+        bias: f64,
+    },
 }
 
 /// The extension's options. [`Live::PAPER`] (the `Default`) is the paper's law exactly, bit
@@ -104,7 +115,7 @@ impl Live {
         if let Some(tau) = self.horizon {
             check("horizon", tau, |t| t > 0.0, "horizon > 0")?;
         }
-        if let Exit::SharedSense { bias } = self.exit {
+        if let Exit::SharedSense { bias } | Exit::PairSense { bias } = self.exit {
             check("bias", bias, |b| (0.0..PI).contains(&b), "0 <= bias < pi")?;
         }
         check(
@@ -282,7 +293,51 @@ pub(crate) fn exits_left(united: &[UnitedArc], exit: Exit) -> bool {
     match exit {
         Exit::Nearest => exit_left <= exit_right + TIE_TOLERANCE,
         Exit::SharedSense { bias } => exit_right > exit_left + bias,
+        // Decided by the caller from the most urgent pair (`pair_sense_left`); a vehicle with
+        // no conflicting pair (only possible through rounding) takes the shared convention.
+        Exit::PairSense { bias } => exit_right > exit_left + bias,
     }
+}
+
+/// Time until `r(t) = r − v t` enters the d_sep disc (0 if already inside and closing), or
+/// `None` if it never does.
+fn entry_time(r: Vec2, v: Vec2, d_sep: f64) -> Option<f64> {
+    let rv = r.dot(v);
+    if rv <= 0.0 {
+        return None;
+    }
+    let rr = r.length_squared();
+    if rr < d_sep * d_sep {
+        return Some(0.0);
+    }
+    let vv = v.length_squared();
+    let disc = rv * rv - vv * (rr - d_sep * d_sep);
+    (disc > 0.0).then(|| (rv - disc.sqrt()) / vv)
+}
+
+/// [`Exit::PairSense`]: whether `own` leaves to the left, from the pair among `sensed` whose
+/// straight-line entry into d_sep comes first (ties: the lower index). `None` if no pair is
+/// entering.
+pub(crate) fn pair_sense_left(
+    own: &VehicleState,
+    sensed: &[(VehicleState, f64, usize)],
+    bias: f64,
+) -> Option<bool> {
+    let own_velocity = own.velocity();
+    let mut best: Option<(f64, Vec2, Vec2)> = None;
+    for (other, d_sep, _) in sensed {
+        let r = other.position - own.position;
+        let v = own_velocity - other.velocity();
+        if let Some(t) = entry_time(r, v, *d_sep) {
+            if best.is_none_or(|(b, _, _)| t < b) {
+                best = Some((t, r, v));
+            }
+        }
+    }
+    let (_, r, v) = best?;
+    // β = ∠v − ∠r, from the cross and dot products (no wrap needed).
+    let beta = r.cross(v).atan2(r.dot(v));
+    Some(beta > 0.25 * bias)
 }
 
 /// γ± of a heading inside the last of `united` leaving it to the left or to the right, by

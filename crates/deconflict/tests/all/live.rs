@@ -347,3 +347,88 @@ fn live_control_calls_do_not_allocate_in_steady_state() {
         "too few cases exercised: {situations:?}"
     );
 }
+
+/// The exits both vehicles of a conflicting pair take under `live`, or `None` if either is
+/// not in conflict.
+fn pair_exits(
+    own: &VehicleState,
+    other: &VehicleState,
+    d_sep: f64,
+    live: Live,
+) -> Option<(Turn, Turn)> {
+    let params = Params {
+        d_sep,
+        ..Params::default()
+    }
+    .with_live(live)
+    .unwrap();
+    let mut controller = Controller::new(params).unwrap();
+    let a = controller.decide(own, 0.0, &[*other]).unwrap();
+    let b = controller.decide(other, 0.0, &[*own]).unwrap();
+    match (a.gammas.situation, b.gammas.situation) {
+        (Situation::Conflict { exit: x }, Situation::Conflict { exit: y }) => Some((x, y)),
+        _ => None,
+    }
+}
+
+/// Equal speeds: both edges of both vehicles' cones are eq. (21) edges, not the eq. (23)
+/// limit ψ_j (condition (22) as corrected in cone.rs: cos(∠r ± α − ψ_j) < 0).
+fn unclipped(own: &VehicleState, other: &VehicleState, d_sep: f64) -> bool {
+    let r = other.position - own.position;
+    let alpha = (d_sep / r.length()).asin();
+    let edges_valid = |bearing: f64, heading_j: f64| {
+        [-alpha, alpha]
+            .iter()
+            .all(|a| (bearing + a - heading_j).cos() < -1e-9)
+    };
+    let bearing = r.y.atan2(r.x);
+    edges_valid(bearing, other.heading) && edges_valid(bearing + PI, own.heading)
+}
+
+/// Two vehicles in conflict leave in the same rotation sense — what the cap argument of
+/// docs/beyond-the-paper.md needs. The pair sense guarantees it at any speeds (both compute the
+/// same β and entry time), with the horizon; the shared sense only with equal speeds, no
+/// horizon and neither cone clipped by eq. (23) (exits 2(α ∓ β) for both). Otherwise it can
+/// disagree (found by this test: the cap of the horizon cuts the two heading cones
+/// differently, and clipped cones near d_sep). Random pairs from `support::pair` with a fixed
+/// seed; at least 1000 conflicting pairs are compared for the pair sense.
+#[test]
+fn conflicting_pairs_agree_on_the_sense() {
+    use proptest::strategy::{Strategy, ValueTree};
+    let mut runner = proptest::test_runner::TestRunner::new(config(1, 0x2026_0013));
+    let strategy = pair(1.0..6.0);
+    let recommended = Live::recommended(1.0, 0.1);
+    // Without the margin: a heading in a margin alone leaves away from the true cone, whatever
+    // the pair decides (the margin's own rule).
+    let pair_sense = Live {
+        exit: Exit::PairSense { bias: 0.5 },
+        widening: 0.0,
+        ..recommended
+    };
+    let no_horizon = Live {
+        horizon: None,
+        widening: 0.0,
+        ..recommended
+    };
+    let (mut compared, mut compared_shared) = (0, 0);
+    for _ in 0..40_000 {
+        let (own, other, d_sep, speeds) = strategy.new_tree(&mut runner).unwrap().current();
+        if let Some((a, b)) = pair_exits(&own, &other, d_sep, pair_sense) {
+            compared += 1;
+            assert_eq!(
+                a, b,
+                "pair sense, {speeds:?}: {own:?} {other:?} d_sep {d_sep}"
+            );
+        }
+        if matches!(speeds, crate::support::Speeds::Equal) && unclipped(&own, &other, d_sep) {
+            if let Some((a, b)) = pair_exits(&own, &other, d_sep, no_horizon) {
+                compared_shared += 1;
+                assert_eq!(a, b, "shared sense: {own:?} {other:?} d_sep {d_sep}");
+            }
+        }
+    }
+    assert!(
+        compared >= 1000 && compared_shared >= 100,
+        "{compared}, {compared_shared}"
+    );
+}
