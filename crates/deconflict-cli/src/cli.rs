@@ -16,6 +16,7 @@ Examples:
       Re-run the paper's two simulations; writes fig5..fig9 (.svg, .png) and REPORT.md.
   deconflict run scenarios/paper_random.toml --out out/random
       Simulate a scenario file; writes trajectory.csv, metrics.json and figures.
+      (policy = \"deconflict-live\" in the file flies the extension, docs/beyond-the-paper.md)
   deconflict run --initial states.csv --duration 30 --out out/mine
       Simulate from a snapshot (CSV: id,x,y,heading,speed[,u_desired]).
   deconflict bands states.csv
@@ -50,7 +51,7 @@ pub enum Command {
     /// Measure: control cost beside ORCA, full step cost up to 10^6 vehicles, memory per vehicle
     #[command(after_help = BENCH_AFTER_HELP)]
     Bench(BenchArgs),
-    /// Monte Carlo comparison against ORCA, a CBF filter, heading bands and no avoidance
+    /// Monte Carlo comparison: the paper's law, deconflict-live, ORCA, a CBF filter, heading bands, none
     #[command(after_help = crate::compare::COMPARE_AFTER_HELP)]
     Compare(crate::compare::CompareArgs),
 }

@@ -662,3 +662,74 @@ mod scale {
         }
     }
 }
+
+/// A `deconflict-live` run of a campaign, printed with `--print-scenario` and flown with
+/// `deconflict run`, replays its campaign row (the `[live]` table carries the options).
+#[test]
+fn printed_live_scenarios_replay_their_campaign_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("smoke");
+    assert_success(&deconflict(&[
+        "compare",
+        "--preset",
+        "smoke",
+        "--out",
+        s(&out),
+    ]));
+    let rows = deconflict_sim::read_results(&out.join("results.csv")).unwrap();
+    let live: Vec<_> = rows
+        .iter()
+        .filter(|r| r.method == "deconflict-live")
+        .collect();
+    assert!(live.len() >= 10);
+    // A few runs of different families, among them one with a collision if there is one.
+    let mut picked: Vec<_> = live.iter().step_by(live.len() / 4).copied().collect();
+    picked.extend(live.iter().find(|r| r.collision_pairs > 0).copied());
+    for row in picked {
+        let printed = deconflict(&[
+            "compare",
+            "--preset",
+            "smoke",
+            "--out",
+            s(&out),
+            "--print-scenario",
+            &row.run.to_string(),
+        ]);
+        assert_success(&printed);
+        let text = stdout(&printed);
+        assert!(text.contains("policy = \"deconflict-live\"") && text.contains("[live]"));
+        let file = dir.path().join(format!("run{}.toml", row.run));
+        std::fs::write(&file, text).unwrap();
+        let run_dir = dir.path().join(format!("run{}", row.run));
+        assert_success(&deconflict(&[
+            "run",
+            s(&file),
+            "--out",
+            s(&run_dir),
+            "--no-plots",
+        ]));
+        let json = std::fs::read_to_string(run_dir.join("metrics.json")).unwrap();
+        let metrics: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(metrics["policy"], "deconflict-live");
+        assert_eq!(metrics["live"]["exit"], "shared-sense");
+        assert_eq!(
+            metrics["collision_pair_count"].as_u64(),
+            Some(row.collision_pairs as u64),
+            "run {}",
+            row.run
+        );
+        // Bit for bit: parsed from the file's text with the standard library's exact parser
+        // (serde_json's default float parser may be one ulp off).
+        let key = "\"min_separation\": ";
+        let start = json.find(key).expect("min_separation in metrics.json") + key.len();
+        let text = &json[start..];
+        let end = text.find([',', '\n']).unwrap();
+        let min: f64 = text[..end].trim().parse().unwrap();
+        assert_eq!(
+            Some(min),
+            row.min_separation,
+            "run {}: min separation",
+            row.run
+        );
+    }
+}
