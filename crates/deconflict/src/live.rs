@@ -149,8 +149,9 @@ const MAX_CANDIDATES: usize = 12;
 
 /// The arcs of `other`'s cone as the options `live` see it, pushed into `out` (absolute
 /// headings): the paper's cone ([`heading_cone`]), truncated at the horizon unless the pair
-/// is inside d_sep or in the near field. Widening is not applied here ([`widened`]): the
-/// controller uses the widened arcs only to pick and overshoot the exit of a conflict.
+/// is inside d_sep or in the near field. The margin is not applied here: the controller
+/// widens these true arcs itself ([`widened`]) and keeps both, because a heading in a margin
+/// alone must leave away from the true cone (see [`Live::widening`]).
 ///
 /// The truncated cone is exact: its boundary headings are among the infinite cone's edges
 /// and the headings at which the relative velocity crosses the cap circle
