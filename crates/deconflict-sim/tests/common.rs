@@ -57,3 +57,17 @@ pub fn frame(w: &World) -> Vec<[u64; 5]> {
     frame.sort_unstable_by_key(|r| r[0]);
     frame
 }
+
+/// Runs `world` to the end; the closest approach of any pair over every step.
+pub fn closest_approach(world: &mut World) -> f64 {
+    let mut closest = f64::INFINITY;
+    world
+        .run(|w| {
+            for step in w.steps() {
+                closest = closest.min(step.nearest);
+            }
+            Ok(())
+        })
+        .expect("run");
+    closest
+}

@@ -11,7 +11,7 @@ use deconflict_sim::{
     Avoidance, DeconflictLive, PathFollowing, Scenario, SplitMix64, Waypoints, World,
 };
 
-use crate::common::{paper_settings, trace, vehicle};
+use crate::common::{closest_approach, paper_settings, trace, vehicle};
 
 fn live() -> Box<dyn Avoidance> {
     Box::new(DeconflictLive::recommended(&Params::default()))
@@ -24,14 +24,7 @@ fn closest_pair(a: VehicleState, b: VehicleState, duration: f64) -> f64 {
         vehicle(1, b, PathFollowing::paper(&b)),
     ];
     let mut world = World::with_policy(paper_settings(duration), vehicles, live()).unwrap();
-    let mut closest = f64::INFINITY;
-    world
-        .run(|w| {
-            closest = closest.min(w.steps()[0].nearest);
-            Ok(())
-        })
-        .unwrap();
-    closest
+    closest_approach(&mut world)
 }
 
 /// The two-vehicle claim of docs/beyond-the-paper.md: from the extension's d_min
@@ -104,15 +97,7 @@ fn conflict_free_campaign(runs: usize, seed: u64) {
             .map(|(i, s)| vehicle(i as u32, *s, Waypoints::new(vec![-s.position], 0.5, 1.0)))
             .collect();
         let mut world = World::with_policy(paper_settings(30.0), vehicles, live()).unwrap();
-        let mut closest = f64::INFINITY;
-        world
-            .run(|w| {
-                for st in w.steps() {
-                    closest = closest.min(st.nearest);
-                }
-                Ok(())
-            })
-            .unwrap();
+        let closest = closest_approach(&mut world);
         assert!(
             closest >= 2.0,
             "run {done} (seed {seed}, n = {n}): closest approach {closest} < d_sep"

@@ -5,7 +5,7 @@ use core::f64::consts::{PI, TAU};
 use deconflict::{is_conflict, theorem2_min_separation, Vec2, VehicleState};
 use deconflict_sim::{SplitMix64, Waypoints, World};
 
-use crate::common::{paper_settings, vehicle};
+use crate::common::{closest_approach, paper_settings, vehicle};
 
 fn head_on_min_distance(separation: f64) -> f64 {
     let a = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
@@ -15,14 +15,7 @@ fn head_on_min_distance(separation: f64) -> f64 {
         vehicle(1, b, deconflict_sim::PathFollowing::paper(&b)),
     ];
     let mut world = World::new(paper_settings(15.0), vehicles).unwrap();
-    let mut closest = f64::INFINITY;
-    world
-        .run(|w| {
-            closest = closest.min(w.steps()[0].nearest);
-            Ok(())
-        })
-        .unwrap();
-    closest
+    closest_approach(&mut world)
 }
 
 #[test]
@@ -77,15 +70,7 @@ fn theorem1_campaign(runs: usize, seed: u64, duration: f64) {
             })
             .collect();
         let mut world = World::new(paper_settings(duration), vehicles).unwrap();
-        let mut closest = f64::INFINITY;
-        world
-            .run(|w| {
-                for st in w.steps() {
-                    closest = closest.min(st.nearest);
-                }
-                Ok(())
-            })
-            .unwrap();
+        let closest = closest_approach(&mut world);
         assert!(
             closest >= 2.0,
             "run {done} (seed {seed}, n = {n}): closest approach {closest} < d_sep from a conflict-free start"

@@ -11,10 +11,10 @@ use crate::error::{check, Error};
 use crate::fast::{fast_gammas, push_cone, tagged, unite, Cones, FastArc, Neighbour};
 use crate::geometry::Vec2;
 use crate::law::{control_function_piece, Piece};
-use crate::live::{conflict_gammas, exits_left, live_cone, pair_sense_left, widened, Exit, Live};
+use crate::live::{exits_left, live_cone, pair_sense_left, widened, Exit, Live};
 use crate::params::Params;
 use crate::state::VehicleState;
-use crate::union::{united_gammas, Gammas, Situation, TaggedArc, UnitedArc};
+use crate::union::{conflict_gammas, united_gammas, Gammas, Situation, TaggedArc, UnitedArc};
 use core::f64::consts::TAU;
 
 /// The turn rate to fly and why.
@@ -402,20 +402,36 @@ impl Controller {
             live.horizon = Some(0.5 * tau);
             gammas = self.live_gammas(own, &live);
         }
+        Ok(self.decision(
+            gammas,
+            u_desired_sat,
+            desired_limited,
+            separation_violations,
+        ))
+    }
+
+    /// u = F(γ⁺, γ⁻), eqs. (26)–(27), and the decision that explains it.
+    fn decision(
+        &self,
+        gammas: Gammas,
+        u_desired: f64,
+        desired_limited: bool,
+        separation_violations: usize,
+    ) -> Decision {
         let (u, piece) = control_function_piece(
             gammas.gamma_plus,
             gammas.gamma_minus,
-            u_desired_sat,
+            u_desired,
             &self.params,
         );
-        Ok(Decision {
+        Decision {
             u,
-            u_desired: u_desired_sat,
+            u_desired,
             desired_limited,
             gammas,
             piece,
             separation_violations,
-        })
+        }
     }
 
     #[inline]
@@ -444,20 +460,12 @@ impl Controller {
             &mut self.united,
             &mut self.outside,
         );
-        let (u, piece) = control_function_piece(
-            gammas.gamma_plus,
-            gammas.gamma_minus,
-            u_desired_sat,
-            &self.params,
-        );
-        Ok(Decision {
-            u,
-            u_desired: u_desired_sat,
-            desired_limited,
+        Ok(self.decision(
             gammas,
-            piece,
+            u_desired_sat,
+            desired_limited,
             separation_violations,
-        })
+        ))
     }
 
     /// The cones of the last call, one entry per arc, tagged with the sensed vehicle, in

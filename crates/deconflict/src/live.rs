@@ -21,7 +21,7 @@ use crate::cone::heading_cone;
 use crate::error::{check, Error};
 use crate::geometry::{wrap_to_tau, HeadingArc, Vec2};
 use crate::state::VehicleState;
-use crate::union::{Gammas, Situation, Turn, UnitedArc, TIE_TOLERANCE};
+use crate::union::{UnitedArc, TIE_TOLERANCE};
 
 /// How a vehicle in conflict chooses the side by which it leaves its united cone.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -339,42 +339,4 @@ pub(crate) fn pair_sense_left(
     // β = ∠v − ∠r, from the cross and dot products (no wrap needed).
     let beta = r.cross(v).atan2(r.dot(v));
     Some(beta > 0.25 * bias)
-}
-
-/// γ± of a heading inside the last of `united` leaving it to the left or to the right, by
-/// the rule of `united_gammas`: that side's γ is minus the turn to the edge, the other's the
-/// turn to the far end of the free gap beyond it (so γ⁺ + γ⁻ ≥ 0, eq. (29)).
-pub(crate) fn conflict_gammas(united: &[UnitedArc], go_left: bool) -> Gammas {
-    let last = united[united.len() - 1];
-    let exit_left = last.end - TAU;
-    let exit_right = TAU - last.start;
-    let single = united.len() == 1;
-    if go_left {
-        let (gap_end, source) = if single {
-            (last.start, last.start_source)
-        } else {
-            (united[0].start, united[0].start_source)
-        };
-        Gammas {
-            gamma_plus: -exit_left,
-            gamma_minus: gap_end,
-            situation: Situation::Conflict { exit: Turn::Left },
-            plus_source: Some(last.end_source),
-            minus_source: Some(source),
-        }
-    } else {
-        let previous = if single {
-            last
-        } else {
-            united[united.len() - 2]
-        };
-        let previous_end = if single { last.end - TAU } else { previous.end };
-        Gammas {
-            gamma_plus: TAU - previous_end,
-            gamma_minus: -exit_right,
-            situation: Situation::Conflict { exit: Turn::Right },
-            plus_source: Some(previous.end_source),
-            minus_source: Some(last.start_source),
-        }
-    }
 }

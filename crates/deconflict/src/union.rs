@@ -223,13 +223,24 @@ pub fn united_gammas(heading: f64, arcs: &[TaggedArc], united: &mut Vec<UnitedAr
     // In conflict: `last` contains the heading (offset 2π).
     let exit_left = last.end - TAU;
     let exit_right = TAU - last.start;
+    conflict_gammas(united, exit_left <= exit_right + TIE_TOLERANCE)
+}
+
+/// γ± of a heading inside the last of `united` (the arc that contains it, offset 2π, as
+/// [`united_gammas`] leaves it) leaving to the left or to the right: that side's γ is minus
+/// the turn to the edge, the other's the turn to the far end of the free gap beyond it (so
+/// γ⁺ + γ⁻ ≥ 0, eq. (29)).
+pub(crate) fn conflict_gammas(united: &[UnitedArc], go_left: bool) -> Gammas {
+    let last = united[united.len() - 1];
+    let exit_left = last.end - TAU;
+    let exit_right = TAU - last.start;
     let single = united.len() == 1;
-    if exit_left <= exit_right + TIE_TOLERANCE {
+    if go_left {
         // The free gap beyond the ψ⁺ edge ends at the next cone's ψ⁻ (itself if alone).
         let (gap_end, source) = if single {
             (last.start, last.start_source)
         } else {
-            (first.start, first.start_source)
+            (united[0].start, united[0].start_source)
         };
         Gammas {
             gamma_plus: -exit_left,
