@@ -4,14 +4,13 @@
 
 use core::f64::consts::{PI, TAU};
 
-use deconflict::{
-    is_conflict, live_min_separation, theorem2_min_separation, Params, Vec2, VehicleState,
-};
+use deconflict::{live_min_separation, theorem2_min_separation, Params, Vec2, VehicleState};
 use deconflict_sim::{
     Avoidance, DeconflictLive, PathFollowing, Scenario, SplitMix64, Waypoints, World,
 };
 
 use crate::common::{closest_approach, paper_settings, trace, vehicle};
+use crate::theorems::conflict_free_start;
 
 fn live() -> Box<dyn Avoidance> {
     Box::new(DeconflictLive::recommended(&Params::default()))
@@ -72,25 +71,9 @@ fn conflict_free_campaign(runs: usize, seed: u64) {
     let mut done = 0;
     while done < runs {
         let n = 2 + (rng.next_u64() % 11) as usize;
-        let radius = 4.0 + 1.5 * n as f64;
-        let mut states: Vec<VehicleState> = Vec::new();
-        'vehicle: for _ in 0..n {
-            for _ in 0..2000 {
-                let p = Vec2::from_angle(rng.range(0.0, TAU)) * (radius * rng.unit().sqrt());
-                if states.iter().any(|s| (s.position - p).length() < 2.4) {
-                    continue;
-                }
-                let cand = VehicleState::new(p.x, p.y, rng.range(0.0, TAU), 1.0).unwrap();
-                if states.iter().all(|s| !is_conflict(&cand, s, 2.0)) {
-                    states.push(cand);
-                    continue 'vehicle;
-                }
-            }
-            break;
-        }
-        if states.len() < n {
+        let Some(states) = conflict_free_start(&mut rng, n, 4.0 + 1.5 * n as f64) else {
             continue;
-        }
+        };
         let vehicles = states
             .iter()
             .enumerate()

@@ -32,7 +32,11 @@ fn theorem2_bound_is_sufficient_and_tight() {
 
 /// A conflict-free start of `n` vehicles in a disc, drawn by rejection: positions at least
 /// 1.2 d_sep apart, then headings one vehicle at a time until no pair is in conflict.
-fn conflict_free_start(rng: &mut SplitMix64, n: usize, radius: f64) -> Option<Vec<VehicleState>> {
+pub fn conflict_free_start(
+    rng: &mut SplitMix64,
+    n: usize,
+    radius: f64,
+) -> Option<Vec<VehicleState>> {
     let mut states: Vec<VehicleState> = Vec::new();
     'vehicle: for _ in 0..n {
         for _ in 0..2000 {
