@@ -136,6 +136,12 @@ pub struct RunArgs {
     #[command(flatten)]
     pub law: LawArgs,
 
+    /// Avoidance policy: deconflict, deconflict-live, orca, cbf, bands or none [default: the
+    /// scenario's; deconflict with a snapshot]. deconflict-live takes the scenario's [live]
+    /// table if it has one, else its recommended options (docs/beyond-the-paper.md)
+    #[arg(long, value_name = "NAME")]
+    pub policy: Option<String>,
+
     /// Sensing range, units: vehicles react only to others closer than this [default: the
     /// scenario's, else everyone senses everyone]
     #[arg(long, value_name = "UNITS", value_parser = positive, allow_negative_numbers = true)]

@@ -148,7 +148,23 @@ fn load_scenario(path: &Path, args: &RunArgs) -> Result<Loaded> {
     if let Some(r) = args.sensing_range {
         s.sensing_range = Some(r);
     }
+    let before = s.params;
     s.params = law_params(&args.law, s.params)?;
+    let was_live = scenario.policy == "deconflict-live";
+    if let Some(name) = &args.policy {
+        deconflict_sim::policy_by_name(name, &scenario.settings.params)
+            .map_err(|e| anyhow::anyhow!("invalid --policy: {}", one_line(&e.to_string())))?;
+        scenario.policy = name.clone();
+    }
+    // deconflict-live's recommended options follow u_max and ε: resolve them for the flags'
+    // values unless the scenario's [live] table chose others.
+    if scenario.policy == "deconflict-live" {
+        let params = scenario.settings.params;
+        let defaults = deconflict::Live::recommended(before.u_max, before.epsilon);
+        if !was_live || scenario.live == defaults {
+            scenario.live = deconflict::Live::recommended(params.u_max, params.epsilon);
+        }
+    }
     let world = scenario
         .world()
         .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), one_line(&e.to_string())))?;
@@ -168,7 +184,10 @@ fn load_snapshot(path: &Path, args: &RunArgs) -> Result<Loaded> {
         duration: args.duration.unwrap_or(20.0),
         sensing_range: args.sensing_range,
     };
-    let world = World::new(settings, snapshot_vehicles(&rows, params.d_sep))
+    let policy =
+        deconflict_sim::policy_by_name(args.policy.as_deref().unwrap_or("deconflict"), &params)
+            .map_err(|e| anyhow::anyhow!("invalid --policy: {}", one_line(&e.to_string())))?;
+    let world = World::with_policy(settings, snapshot_vehicles(&rows, params.d_sep), policy)
         .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), one_line(&e.to_string())))?;
     let name = path
         .file_stem()

@@ -733,3 +733,46 @@ fn printed_live_scenarios_replay_their_campaign_run() {
         );
     }
 }
+
+/// `--policy` picks the method for a snapshot or overrides a scenario's; `deconflict-live`
+/// then flies its recommended options for the run's u_max and ε (recorded in metrics.json),
+/// and an unknown name is a one-line error that writes nothing.
+#[test]
+fn the_policy_flag_selects_deconflict_live() {
+    let dir = tempfile::tempdir().unwrap();
+    let states = dir.path().join("states.csv");
+    std::fs::write(
+        &states,
+        "id,x,y,heading,speed\n0,0,0,0,1\n1,12,0.5,3.141592653589793,1\n",
+    )
+    .unwrap();
+    let live = |args: &[&str], out: &Path| -> serde_json::Value {
+        let mut all = args.to_vec();
+        all.extend(["--policy", "deconflict-live", "--out", s(out), "--no-plots"]);
+        assert_success(&deconflict(&all));
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap()
+    };
+    let m = live(&["run", "--initial", s(&states)], &dir.path().join("a"));
+    assert_eq!(m["policy"], "deconflict-live");
+    assert_eq!(m["live"]["horizon"].as_f64(), Some(std::f64::consts::TAU));
+    assert_eq!(m["collisions"], 0);
+    // u_max = 2: the horizon follows, 2π/u_max.
+    let file = scenario("head_on.toml");
+    let m = live(&["run", &file, "--umax", "2"], &dir.path().join("b"));
+    assert_eq!(m["live"]["horizon"].as_f64(), Some(std::f64::consts::PI));
+    // The paper's law by default: no "live" record.
+    let out = dir.path().join("c");
+    assert_success(&deconflict(&["run", &file, "--out", s(&out), "--no-plots"]));
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    assert!(m.get("live").is_none());
+    let bad = dir.path().join("d");
+    let o = deconflict(&["run", &file, "--policy", "bogus", "--out", s(&bad)]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("--policy") && stderr(&o).contains("bogus"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!bad.exists());
+}
