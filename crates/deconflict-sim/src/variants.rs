@@ -131,7 +131,12 @@ impl Avoidance for DeconflictLive {
         sensing: Sensing<'_>,
         _dt: f64,
     ) -> Result<Command, Error> {
-        let params = scratch.controller.params().with_live(self.live)?;
+        // The world's parameters with these options; validated only when the controller is
+        // (re)built, not on every call.
+        let params = deconflict::Params {
+            live: self.live,
+            ..*scratch.controller.params()
+        };
         let controller = match &mut scratch.live {
             Some(c) if *c.params() == params => c,
             slot => slot.insert(Controller::new(params)?),

@@ -5,12 +5,9 @@
 use core::f64::consts::{PI, TAU};
 
 use deconflict::{live_min_separation, theorem2_min_separation, Params, Vec2, VehicleState};
-use deconflict_sim::{
-    Avoidance, DeconflictLive, PathFollowing, Scenario, SplitMix64, Waypoints, World,
-};
+use deconflict_sim::{Avoidance, DeconflictLive, PathFollowing, Scenario, World};
 
 use crate::common::{closest_approach, paper_settings, trace, vehicle};
-use crate::theorems::conflict_free_start;
 
 fn live() -> Box<dyn Avoidance> {
     Box::new(DeconflictLive::recommended(&Params::default()))
@@ -67,26 +64,7 @@ fn two_vehicles_head_on_below_d_min_collide() {
 /// everyone through the centre: no collision over 30 s (measured, not proven: the horizon
 /// gives up Theorem 1, see docs/beyond-the-paper.md).
 fn conflict_free_campaign(runs: usize, seed: u64) {
-    let mut rng = SplitMix64::new(seed);
-    let mut done = 0;
-    while done < runs {
-        let n = 2 + (rng.next_u64() % 11) as usize;
-        let Some(states) = conflict_free_start(&mut rng, n, 4.0 + 1.5 * n as f64) else {
-            continue;
-        };
-        let vehicles = states
-            .iter()
-            .enumerate()
-            .map(|(i, s)| vehicle(i as u32, *s, Waypoints::new(vec![-s.position], 0.5, 1.0)))
-            .collect();
-        let mut world = World::with_policy(paper_settings(30.0), vehicles, live()).unwrap();
-        let closest = closest_approach(&mut world);
-        assert!(
-            closest >= 2.0,
-            "run {done} (seed {seed}, n = {n}): closest approach {closest} < d_sep"
-        );
-        done += 1;
-    }
+    crate::theorems::conflict_free_campaign(runs, seed, 30.0, live);
 }
 
 #[test]

@@ -3,7 +3,7 @@
 use core::f64::consts::{PI, TAU};
 
 use deconflict::{is_conflict, theorem2_min_separation, Vec2, VehicleState};
-use deconflict_sim::{SplitMix64, Waypoints, World};
+use deconflict_sim::{Avoidance, Deconflict, SplitMix64, Waypoints, World};
 
 use crate::common::{closest_approach, paper_settings, vehicle};
 
@@ -55,7 +55,15 @@ pub fn conflict_free_start(
     Some(states)
 }
 
-fn theorem1_campaign(runs: usize, seed: u64, duration: f64) {
+/// `runs` conflict-free starts of 2–12 vehicles whose desires pull everyone through the
+/// centre (each seeks the point opposite its start), flown by `policy` for `duration` s: no
+/// pair ever comes within d_sep (checked at every step).
+pub fn conflict_free_campaign(
+    runs: usize,
+    seed: u64,
+    duration: f64,
+    policy: impl Fn() -> Box<dyn Avoidance>,
+) {
     let mut rng = SplitMix64::new(seed);
     let mut done = 0;
     while done < runs {
@@ -63,17 +71,12 @@ fn theorem1_campaign(runs: usize, seed: u64, duration: f64) {
         let Some(states) = conflict_free_start(&mut rng, n, 4.0 + 1.5 * n as f64) else {
             continue;
         };
-        // Desires that pull everyone together: seek the point opposite the start through
-        // the centre, so every path crosses the middle.
         let vehicles = states
             .iter()
             .enumerate()
-            .map(|(i, s)| {
-                let goal = -s.position;
-                vehicle(i as u32, *s, Waypoints::new(vec![goal], 0.5, 1.0))
-            })
+            .map(|(i, s)| vehicle(i as u32, *s, Waypoints::new(vec![-s.position], 0.5, 1.0)))
             .collect();
-        let mut world = World::new(paper_settings(duration), vehicles).unwrap();
+        let mut world = World::with_policy(paper_settings(duration), vehicles, policy()).unwrap();
         let closest = closest_approach(&mut world);
         assert!(
             closest >= 2.0,
@@ -82,6 +85,10 @@ fn theorem1_campaign(runs: usize, seed: u64, duration: f64) {
         assert!(world.metrics().collisions().pairs.is_empty());
         done += 1;
     }
+}
+
+fn theorem1_campaign(runs: usize, seed: u64, duration: f64) {
+    conflict_free_campaign(runs, seed, duration, || Box::new(Deconflict));
 }
 
 #[test]

@@ -322,12 +322,14 @@ impl Controller {
         }
         let truth = united_gammas(own.heading, &self.live_arcs, &mut self.live_united);
         // The exit of a true conflict: by the union's exits, or by the most urgent pair.
-        let pair_left = match live.exit {
-            Exit::PairSense { bias } => pair_sense_left(own, &self.live_sensed, bias),
-            _ => None,
+        let sensed = &self.live_sensed;
+        let exit_left = |united: &[UnitedArc]| {
+            let pair = match live.exit {
+                Exit::PairSense { bias } => pair_sense_left(own, sensed, bias),
+                _ => None,
+            };
+            pair.unwrap_or_else(|| exits_left(united, live.exit))
         };
-        let exit_left =
-            |united: &[UnitedArc]| pair_left.unwrap_or_else(|| exits_left(united, live.exit));
         if live.widening == 0.0 || truth.situation == Situation::Surrounded {
             return match truth.situation {
                 Situation::Conflict { .. } => {
