@@ -81,36 +81,27 @@ impl LiveSpec {
         if let Some(near) = self.near_field {
             live.near_field = near;
         }
-        let default_bias = match live.exit {
+        let recommended_bias = match live.exit {
             Exit::SharedSense { bias } | Exit::PairSense { bias } => bias,
             _ => 0.5,
         };
-        match (self.exit, self.bias) {
-            (Some(ExitSpec::Nearest), Some(_)) => {
+        let bias = self.bias.map_or(recommended_bias, |b| b.0);
+        live.exit = match self.exit {
+            Some(ExitSpec::Nearest) if self.bias.is_some() => {
                 return Err(SimError::invalid(
                     format!("{field}.bias"),
-                    "bias applies to exit = \"shared-sense\" only",
+                    "bias does not apply to exit = \"nearest\"",
                 ))
             }
-            (Some(ExitSpec::Nearest), None) => live.exit = Exit::Nearest,
-            (Some(ExitSpec::PairSense), bias) => {
-                live.exit = Exit::PairSense {
-                    bias: bias.map_or(default_bias, |b| b.0),
-                }
-            }
-            (Some(ExitSpec::SharedSense), bias) => {
-                live.exit = Exit::SharedSense {
-                    bias: bias.map_or(default_bias, |b| b.0),
-                }
-            }
-            (None, Some(b)) => {
-                live.exit = match live.exit {
-                    Exit::PairSense { .. } => Exit::PairSense { bias: b.0 },
-                    _ => Exit::SharedSense { bias: b.0 },
-                }
-            }
-            (None, None) => {}
-        }
+            Some(ExitSpec::Nearest) => Exit::Nearest,
+            Some(ExitSpec::PairSense) => Exit::PairSense { bias },
+            Some(ExitSpec::SharedSense) => Exit::SharedSense { bias },
+            None => match live.exit {
+                Exit::PairSense { .. } => Exit::PairSense { bias },
+                Exit::SharedSense { .. } => Exit::SharedSense { bias },
+                recommended => recommended,
+            },
+        };
         if let Some(w) = self.widening {
             live.widening = w.0;
         }
