@@ -188,15 +188,10 @@ fn live_toml(live: &deconflict::Live) -> String {
     let horizon = live
         .horizon
         .map_or_else(|| "\"infinite\"".to_string(), |t| format!("{t:?}"));
-    let exit = match live.exit {
-        deconflict::Exit::SharedSense { bias } => {
-            format!("exit = \"shared-sense\"\nbias = {bias:?}")
-        }
-        deconflict::Exit::PairSense { bias } => {
-            format!("exit = \"pair-sense\"\nbias = {bias:?}")
-        }
-        _ => "exit = \"nearest\"".to_string(),
-    };
+    let mut exit = format!("exit = \"{}\"", live.exit.name());
+    if let Some(bias) = live.exit.bias() {
+        exit.push_str(&format!("\nbias = {bias:?}"));
+    }
     format!(
         "[live]\nhorizon = {horizon}\nnear_field = {}\n{exit}\nwidening = {:?}\n",
         live.near_field, live.widening

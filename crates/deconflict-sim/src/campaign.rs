@@ -103,7 +103,9 @@ pub enum VariantSpec {
         right_fraction: Option<NonNegative>,
     },
     /// `deconflict-live` with its own options (`docs/beyond-the-paper.md`); every key
-    /// optional, defaults those of the built-in `deconflict-live`.
+    /// optional, defaults those of the built-in `deconflict-live`. The keys are those of
+    /// [`LiveSpec`], spelt out because serde cannot `flatten` into a variant that denies
+    /// unknown fields.
     #[serde(rename = "deconflict-live")]
     DeconflictLive {
         /// Method name.

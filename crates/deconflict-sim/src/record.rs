@@ -228,16 +228,11 @@ pub struct LiveRecord {
 
 impl From<deconflict::Live> for LiveRecord {
     fn from(live: deconflict::Live) -> Self {
-        let (exit, bias) = match live.exit {
-            deconflict::Exit::SharedSense { bias } => ("shared-sense", Some(bias)),
-            deconflict::Exit::PairSense { bias } => ("pair-sense", Some(bias)),
-            _ => ("nearest", None),
-        };
         LiveRecord {
             horizon: live.horizon,
             near_field: live.near_field,
-            exit,
-            bias,
+            exit: live.exit.name(),
+            bias: live.exit.bias(),
             widening: live.widening,
         }
     }

@@ -438,9 +438,8 @@ impl Scenario {
         }
         let policy = file.policy.clone().unwrap_or_else(|| "deconflict".into());
         policy_by_name(&policy, &params)?;
-        let live = match (&file.live, policy.as_str()) {
-            (Some(spec), "deconflict-live") => spec.resolve(&params, "live")?,
-            (None, "deconflict-live") => LiveSpec::default().resolve(&params, "live")?,
+        let live = match (file.live, policy.as_str()) {
+            (spec, "deconflict-live") => spec.unwrap_or_default().resolve(&params, "live")?,
             (Some(_), other) => {
                 return Err(SimError::invalid(
                     "live",

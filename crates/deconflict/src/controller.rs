@@ -83,9 +83,12 @@ pub struct Controller {
     /// Cones of the last call under `params.live` (empty for the paper's law).
     live_arcs: Vec<TaggedArc>,
     live_widened: Vec<TaggedArc>,
+    /// Union of `live_arcs` and of `live_widened`.
     live_united: Vec<UnitedArc>,
-    /// What the last call sensed, kept for the surrounded fallback of the live law.
-    live_sensed: Vec<(VehicleState, f64, usize)>,
+    live_united_wide: Vec<UnitedArc>,
+    /// What the last call sensed (with its index in the caller's list), kept for the
+    /// surrounded fallback and the pair sense of the live law.
+    live_sensed: Vec<(Sensed, usize)>,
 }
 
 impl Controller {
@@ -102,6 +105,7 @@ impl Controller {
             live_arcs: Vec::new(),
             live_widened: Vec::new(),
             live_united: Vec::new(),
+            live_united_wide: Vec::new(),
             live_sensed: Vec::new(),
         })
     }
@@ -150,7 +154,7 @@ impl Controller {
                 s.state.validate().map_err(|e| e.for_neighbour(index))?;
                 check("d_sep", s.d_sep, |d| d > 0.0, "d_sep > 0")
                     .map_err(|e| e.for_neighbour(index))?;
-                separation_violations += self.push_live(own, &s.state, s.d_sep, index);
+                separation_violations += self.push_live(own, s, index);
             }
             return self.finish_live(own, u_desired, separation_violations);
         }
@@ -234,7 +238,11 @@ impl Controller {
             );
             for (index, n) in indexed {
                 check_neighbour(n).map_err(|e| e.for_neighbour(index))?;
-                violations += self.push_live(own, &n.state(), n.d_sep, index);
+                let sensed = Sensed {
+                    state: n.state(),
+                    d_sep: n.d_sep,
+                };
+                violations += self.push_live(own, sensed, index);
             }
             return self.finish_live(own, u_desired, violations);
         }
@@ -296,29 +304,31 @@ impl Controller {
     }
 
     /// Records one sensed vehicle for the live law; 1 if it is inside d_sep.
-    fn push_live(
-        &mut self,
-        own: &VehicleState,
-        other: &VehicleState,
-        d_sep: f64,
-        index: usize,
-    ) -> usize {
-        self.live_sensed.push((*other, d_sep, index));
-        usize::from((other.position - own.position).length_squared() < d_sep * d_sep)
+    fn push_live(&mut self, own: &VehicleState, sensed: Sensed, index: usize) -> usize {
+        self.live_sensed.push((sensed, index));
+        let r = sensed.state.position - own.position;
+        usize::from(r.length_squared() < sensed.d_sep * sensed.d_sep)
     }
 
     /// The cones of the recorded vehicles under `live`, and γ± with the exit of
     /// [`Live::exit`] taken from the cones widened by [`Live::widening`].
     fn live_gammas(&mut self, own: &VehicleState, live: &Live) -> Gammas {
         self.live_arcs.clear();
-        for &(other, d_sep, index) in &self.live_sensed {
+        for &(sensed, index) in &self.live_sensed {
             let arcs = &mut self.live_arcs;
-            live_cone(own, &other, d_sep, self.params.u_max, live, &mut |arc| {
-                arcs.push(TaggedArc {
-                    arc,
-                    neighbour: index,
-                })
-            });
+            live_cone(
+                own,
+                &sensed.state,
+                sensed.d_sep,
+                self.params.u_max,
+                live,
+                &mut |arc| {
+                    arcs.push(TaggedArc {
+                        arc,
+                        neighbour: index,
+                    })
+                },
+            );
         }
         let truth = united_gammas(own.heading, &self.live_arcs, &mut self.live_united);
         // The exit of a true conflict: by the union's exits, or by the most urgent pair.
@@ -330,11 +340,10 @@ impl Controller {
             };
             pair.unwrap_or_else(|| exits_left(united, live.exit))
         };
+        let true_conflict = |united: &[UnitedArc]| conflict_gammas(united, exit_left(united));
         if live.widening == 0.0 || truth.situation == Situation::Surrounded {
             return match truth.situation {
-                Situation::Conflict { .. } => {
-                    conflict_gammas(&self.live_united, exit_left(&self.live_united))
-                }
+                Situation::Conflict { .. } => true_conflict(&self.live_united),
                 _ => truth,
             };
         }
@@ -344,31 +353,29 @@ impl Controller {
                 arc: widened(t.arc, live.widening),
                 neighbour: t.neighbour,
             }));
-        let wide = united_gammas(own.heading, &self.live_widened, &mut self.live_united);
+        let wide = united_gammas(own.heading, &self.live_widened, &mut self.live_united_wide);
         match (truth.situation, wide.situation) {
             (_, Situation::Clear | Situation::Free) => wide,
             (Situation::Conflict { .. }, Situation::Conflict { .. }) => {
-                conflict_gammas(&self.live_united, exit_left(&self.live_united))
+                true_conflict(&self.live_united_wide)
             }
             // In a margin only: leave away from the true cone, never across it. A true cone
             // lies inside the widened arc on the right iff the free right turn γ⁺ to it is
             // shorter than the widened arc's right exit (and likewise on the left).
             (_, Situation::Conflict { .. }) => {
-                let last = self.live_united[self.live_united.len() - 1];
+                let wide_united = &self.live_united_wide;
+                let last = wide_united[wide_united.len() - 1];
                 let cone_right = truth.gamma_plus < TAU - last.start;
                 let cone_left = truth.gamma_minus < last.end - TAU;
                 match (cone_right, cone_left) {
-                    (true, false) => conflict_gammas(&self.live_united, true),
-                    (false, true) => conflict_gammas(&self.live_united, false),
+                    (true, false) => conflict_gammas(wide_united, true),
+                    (false, true) => conflict_gammas(wide_united, false),
                     // Pinned between true cones: the paper's F on them (Theorem 1's case).
                     _ => truth,
                 }
             }
-            // Widened, the cones cover every heading: leave or keep to the true ones.
-            (Situation::Conflict { .. }, _) => {
-                united_gammas(own.heading, &self.live_arcs, &mut self.live_united);
-                conflict_gammas(&self.live_united, exit_left(&self.live_united))
-            }
+            // Widened, the cones cover every heading: leave the true ones.
+            (Situation::Conflict { .. }, _) => true_conflict(&self.live_united),
             _ => truth,
         }
     }
@@ -387,8 +394,9 @@ impl Controller {
         for buffer in [&mut self.live_arcs, &mut self.live_widened] {
             buffer.reserve(arcs.saturating_sub(buffer.len()));
         }
-        self.live_united
-            .reserve(arcs.saturating_sub(self.live_united.len()));
+        for buffer in [&mut self.live_united, &mut self.live_united_wide] {
+            buffer.reserve(arcs.saturating_sub(buffer.len()));
+        }
         let mut live = self.params.live;
         let mut gammas = self.live_gammas(own, &live);
         // Surrounded: no heading is free of the conflicts within τ. Look for the heading that

@@ -18,6 +18,7 @@
 use core::f64::consts::{PI, TAU};
 
 use crate::cone::heading_cone;
+use crate::controller::Sensed;
 use crate::error::{check, Error};
 use crate::geometry::{wrap_to_tau, HeadingArc, Vec2};
 use crate::state::VehicleState;
@@ -51,6 +52,26 @@ pub enum Exit {
         /// The tie band, rad in heading space: |β| ≤ bias/4 goes right.
         bias: f64,
     },
+}
+
+impl Exit {
+    /// Its name in scenario and campaign files and in `metrics.json`: "nearest",
+    /// "shared-sense" or "pair-sense".
+    pub fn name(&self) -> &'static str {
+        match self {
+            Exit::Nearest => "nearest",
+            Exit::SharedSense { .. } => "shared-sense",
+            Exit::PairSense { .. } => "pair-sense",
+        }
+    }
+
+    /// The tie bias b of the shared or pair sense, rad; `None` for the nearest exit.
+    pub fn bias(&self) -> Option<f64> {
+        match *self {
+            Exit::Nearest => None,
+            Exit::SharedSense { bias } | Exit::PairSense { bias } => Some(bias),
+        }
+    }
 }
 
 /// The extension's options. [`Live::PAPER`] (the `Default`) is the paper's law exactly, bit
@@ -115,7 +136,7 @@ impl Live {
         if let Some(tau) = self.horizon {
             check("horizon", tau, |t| t > 0.0, "horizon > 0")?;
         }
-        if let Exit::SharedSense { bias } | Exit::PairSense { bias } = self.exit {
+        if let Some(bias) = self.exit.bias() {
             check("bias", bias, |b| (0.0..PI).contains(&b), "0 <= bias < pi")?;
         }
         check(
@@ -293,10 +314,10 @@ pub(crate) fn exits_left(united: &[UnitedArc], exit: Exit) -> bool {
     let exit_right = TAU - last.start;
     match exit {
         Exit::Nearest => exit_left <= exit_right + TIE_TOLERANCE,
-        Exit::SharedSense { bias } => exit_right > exit_left + bias,
-        // Decided by the caller from the most urgent pair (`pair_sense_left`); a vehicle with
-        // no conflicting pair (only possible through rounding) takes the shared convention.
-        Exit::PairSense { bias } => exit_right > exit_left + bias,
+        // For the pair sense the caller decides from the most urgent pair (`pair_sense_left`);
+        // a vehicle with no entering pair (only possible through rounding) takes the shared
+        // convention.
+        Exit::SharedSense { bias } | Exit::PairSense { bias } => exit_right > exit_left + bias,
     }
 }
 
@@ -321,15 +342,15 @@ fn entry_time(r: Vec2, v: Vec2, d_sep: f64) -> Option<f64> {
 /// entering.
 pub(crate) fn pair_sense_left(
     own: &VehicleState,
-    sensed: &[(VehicleState, f64, usize)],
+    sensed: &[(Sensed, usize)],
     bias: f64,
 ) -> Option<bool> {
     let own_velocity = own.velocity();
     let mut best: Option<(f64, Vec2, Vec2)> = None;
-    for (other, d_sep, _) in sensed {
-        let r = other.position - own.position;
-        let v = own_velocity - other.velocity();
-        if let Some(t) = entry_time(r, v, *d_sep) {
+    for (other, _) in sensed {
+        let r = other.state.position - own.position;
+        let v = own_velocity - other.state.velocity();
+        if let Some(t) = entry_time(r, v, other.d_sep) {
             if best.is_none_or(|(b, _, _)| t < b) {
                 best = Some((t, r, v));
             }
