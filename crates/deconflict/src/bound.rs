@@ -7,7 +7,7 @@
 //! ```
 
 use crate::error::{check, Error};
-use crate::live::{Exit, Live};
+use crate::live::Live;
 
 /// d_min of eq. (40) for two vehicles of speed `speed` turning at most `u_max`.
 ///
@@ -23,8 +23,8 @@ pub fn theorem2_min_separation(speed: f64, u_max: f64, d_sep: f64) -> Result<f64
 
 /// The two-vehicle bound of eq. (40) for the exit rule of `live` (`docs/beyond-the-paper.md`,
 /// "Theorem 2 for deconflict-live"): two vehicles of speed `speed` that start at least this
-/// far apart never collide. With [`Exit::Nearest`] it is eq. (40); with the shared sense of
-/// bias b a vehicle may take the far exit while |β| < b/4, and the relative path (a circle of
+/// far apart never collide. With [`Exit::Nearest`](crate::Exit::Nearest) it is eq. (40); with the shared or the pair
+/// sense of bias b a vehicle may take the far exit while |β| < b/4, and the relative path (a circle of
 /// radius ρ = 2v/u_max at most) then needs
 ///
 /// ```text
@@ -35,10 +35,11 @@ pub fn theorem2_min_separation(speed: f64, u_max: f64, d_sep: f64) -> Result<f64
 pub fn live_min_separation(speed: f64, u_max: f64, d_sep: f64, live: &Live) -> Result<f64, Error> {
     let paper = theorem2_min_separation(speed, u_max, d_sep)?;
     live.validate()?;
-    let s = match live.exit {
-        Exit::SharedSense { bias } => (0.25 * bias).sin(),
-        _ => return Ok(paper),
+    // Both senses take the far exit only while |β| < b/4 (two vehicles of equal speed).
+    let Some(bias) = live.exit.bias() else {
+        return Ok(paper);
     };
+    let s = (0.25 * bias).sin();
     let rho = 2.0 * speed / u_max;
     Ok(rho * s + (rho * rho * s * s + paper * paper).sqrt())
 }

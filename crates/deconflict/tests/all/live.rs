@@ -306,6 +306,15 @@ fn the_live_two_vehicle_bound_extends_eq_40() {
     let s = 0.125f64.sin();
     assert!((shared - (2.0 * s + (4.0 * s * s + 12.0).sqrt())).abs() < 1e-12);
     assert!(shared > paper && shared < 1.1 * paper);
+    // The pair sense has the same far-exit band, so the same bound.
+    let pair = Live {
+        exit: Exit::PairSense { bias: 0.5 },
+        ..Live::recommended(1.0, 0.1)
+    };
+    assert_eq!(
+        deconflict::live_min_separation(1.0, 1.0, 2.0, &pair).unwrap(),
+        shared
+    );
 }
 
 /// Once its buffers have grown to the largest neighbour count, the live law does not
