@@ -1,7 +1,7 @@
-//! `deconflict bench`: runs `deconflict_sim::bench::run_report` and prints it as one table.
+//! `deconflict bench`: runs `deconflict_eval::bench::run_report` and prints it as one table.
 
 use anyhow::{Context, Result};
-use deconflict_sim::bench::{run_report, BenchReport};
+use deconflict_eval::bench::{run_report, BenchReport};
 
 use crate::cli::BenchArgs;
 use crate::output::OutDir;

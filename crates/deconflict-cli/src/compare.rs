@@ -1,17 +1,17 @@
 //! `deconflict compare`: run (or resume, or merge) a comparison campaign with a progress bar,
-//! then write summary.md and the comparison figures. The logic is in `deconflict_sim`
-//! (campaign, compare, summary); this is argument handling, progress and figure data.
+//! then write summary.md and the comparison figures. The logic is in `deconflict_eval`
+//! (campaign, runner, summary); this is argument handling, progress and figure data.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::{ArgGroup, Args};
-use deconflict_plot::{draw_panels, Panel, PanelsFigure, Series, SeriesPoint, SeriesStyle};
-use deconflict_sim::{
+use deconflict_eval::{
     merge_dirs, run_campaign, write_summary, Campaign, Progress, Shard, Summary, RESULTS_FILE,
     SUMMARY_FILE, TIMINGS_SUMMARY_FILE,
 };
+use deconflict_plot::{draw_panels, Panel, PanelsFigure, Series, SeriesPoint, SeriesStyle};
 
 use crate::cli::ThreadArgs;
 use crate::{one_line, print_out, thread_pool};
@@ -162,17 +162,17 @@ fn print_scenario(campaign: &Campaign, run: usize) -> Result<()> {
         .with_context(|| format!("run {run}: the campaign has {} runs", runs.len()))?;
     let method = &campaign.methods[spec.method];
     let mut live_table = String::new();
-    let policy = if let deconflict_sim::MethodKind::DeconflictLive(live) = method.kind {
+    let policy = if let deconflict_eval::MethodKind::DeconflictLive(live) = method.kind {
         live_table = live_toml(&live);
         "policy = \"deconflict-live\"\n".to_string()
-    } else if deconflict_sim::BUILT_IN_METHODS.contains(&method.name.as_str()) {
+    } else if deconflict_eval::BUILT_IN_METHODS.contains(&method.name.as_str()) {
         format!("policy = \"{}\"\n", method.name)
     } else {
         format!("# method {:?} is a parameterised variant: `deconflict run` flies its default\npolicy = \"{}\"\n",
             method.name,
             match method.kind {
-                deconflict_sim::MethodKind::Orca(_) => "orca",
-                deconflict_sim::MethodKind::Cbf { .. } => "cbf",
+                deconflict_eval::MethodKind::Orca(_) => "orca",
+                deconflict_eval::MethodKind::Cbf { .. } => "cbf",
                 _ => "deconflict", // eq. (42): add `saturation = "asymmetric"` under [params]
             })
     };
@@ -199,7 +199,7 @@ fn live_toml(live: &deconflict::Live) -> String {
 }
 
 /// A y value (and optional error bar) of one (method, family, n).
-type SizeValue = dyn Fn(&deconflict_sim::SizeSummary) -> Option<(f64, Option<(f64, f64)>)>;
+type SizeValue = dyn Fn(&deconflict_eval::SizeSummary) -> Option<(f64, Option<(f64, f64)>)>;
 
 /// Draws the comparison figures into `dir`; returns the files written.
 fn figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>> {

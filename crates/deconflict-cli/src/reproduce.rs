@@ -4,10 +4,10 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use anyhow::Result;
-use deconflict_sim::{
-    paper_claims, report_markdown, seed_sweep, sweep_collision_note, world_bands, PaperRuns,
-    Recording, RunEvidence, Scenario, SimError, World,
+use deconflict_eval::{
+    paper_claims, report_markdown, seed_sweep, sweep_collision_note, PaperRuns, RunEvidence,
 };
+use deconflict_sim::{world_bands, Recording, Registry, Scenario, SimError, World};
 
 use crate::cli::ReproduceArgs;
 use crate::output::OutDir;
@@ -132,7 +132,8 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     };
     let claims = paper_claims(&runs);
     let mut notes = notes(&symmetric, &random, &seeds, &w_sym);
-    let d_min = deconflict::theorem2_min_separation(runs.speed, params.u_max, params.d_sep)?;
+    let d_min =
+        deconflict::bounds::theorem2_min_separation(runs.speed, params.u_max, params.d_sep)?;
     notes.extend(sweep_collision_note(&sweep, d_min));
     let report = report_markdown(&command, &claims, &notes);
     out.write("REPORT.md", report.as_bytes())?;
@@ -173,7 +174,7 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
 }
 
 fn parse(text: &str, name: &str) -> Result<Scenario> {
-    Scenario::parse(text, name)
+    Scenario::parse(text, name, &Registry::laws())
         .map_err(|e| anyhow::anyhow!("embedded scenario {name}: {}", one_line(&e.to_string())))
 }
 

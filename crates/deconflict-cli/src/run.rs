@@ -7,8 +7,8 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use deconflict::Params;
 use deconflict_sim::{
-    read_snapshot, snapshot_vehicles, Recording, RunSummary, Scenario, Settings, SimError,
-    TrajectoryCsv, World,
+    read_snapshot, snapshot_vehicles, MethodOptions, Recording, RunSummary, Scenario, Settings,
+    SimError, TrajectoryCsv, World, LIVE_LAW,
 };
 
 use crate::cli::{LawArgs, RunArgs};
@@ -136,8 +136,9 @@ fn load(args: &RunArgs) -> Result<Loaded> {
 }
 
 fn load_scenario(path: &Path, args: &RunArgs) -> Result<Loaded> {
+    let methods = deconflict_eval::registry();
     let mut scenario =
-        Scenario::load(path).map_err(|e| anyhow::anyhow!(one_line(&e.to_string())))?;
+        Scenario::load(path, &methods).map_err(|e| anyhow::anyhow!(one_line(&e.to_string())))?;
     let s = &mut scenario.settings;
     if let Some(d) = args.duration {
         s.duration = d;
@@ -150,15 +151,15 @@ fn load_scenario(path: &Path, args: &RunArgs) -> Result<Loaded> {
     }
     let before = s.params;
     s.params = law_params(&args.law, s.params)?;
-    let was_live = scenario.policy == "deconflict-live";
+    let was_live = scenario.method == LIVE_LAW;
     if let Some(name) = &args.policy {
-        deconflict_sim::policy_by_name(name, &scenario.settings.params)
+        scenario.method = methods
+            .get(name, "policy")
             .map_err(|e| anyhow::anyhow!("invalid --policy: {}", one_line(&e.to_string())))?;
-        scenario.policy = name.clone();
     }
     // deconflict-live's recommended options follow u_max and ε: resolve them for the flags'
     // values unless the scenario's [live] table chose others.
-    if scenario.policy == "deconflict-live" {
+    if scenario.method == LIVE_LAW {
         let params = scenario.settings.params;
         let defaults = deconflict::Live::recommended(before.u_max, before.epsilon);
         if !was_live || scenario.live == defaults {
@@ -184,9 +185,10 @@ fn load_snapshot(path: &Path, args: &RunArgs) -> Result<Loaded> {
         duration: args.duration.unwrap_or(20.0),
         sensing_range: args.sensing_range,
     };
-    let policy =
-        deconflict_sim::policy_by_name(args.policy.as_deref().unwrap_or("deconflict"), &params)
-            .map_err(|e| anyhow::anyhow!("invalid --policy: {}", one_line(&e.to_string())))?;
+    let method = deconflict_eval::registry()
+        .get(args.policy.as_deref().unwrap_or("deconflict"), "policy")
+        .map_err(|e| anyhow::anyhow!("invalid --policy: {}", one_line(&e.to_string())))?;
+    let policy = method.policy(&MethodOptions { params, live: None });
     let world = World::with_policy(settings, snapshot_vehicles(&rows, params.d_sep), policy)
         .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), one_line(&e.to_string())))?;
     let name = path
@@ -302,6 +304,7 @@ mod tests {
             "duration = 0.1\n[[vehicles]]\nx = 0.0\ny = 0.0\nheading = 0.0\n\
              [[vehicles]]\nx = 1.0\ny = 0.0\nheading = 3.14159\n",
             "pair",
+            &deconflict_sim::Registry::laws(),
         )
         .unwrap();
         let mut world = scenario.world().unwrap();

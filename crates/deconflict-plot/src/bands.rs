@@ -13,10 +13,25 @@ use plotters::prelude::*;
 use crate::error::{InputError, PlotError};
 use crate::geom::{arc_pieces, heading_runs, union};
 use crate::legend::{self, Entry, Key};
-use crate::render::{render, AreaResult, Scene};
+use crate::render::{to_files, to_memory, Rendered};
+use crate::scene::{AreaResult, Scene};
 use crate::style::{chart_builder, mesh, page};
 use crate::validate;
-use crate::BandsFigure;
+
+/// Fig. 9 of the paper: one vehicle's conflicting headings over time as shaded bands, with its
+/// heading as a line. See [`draw_bands`].
+#[derive(Debug, Clone, Copy)]
+pub struct BandsFigure<'a> {
+    /// Title above the chart.
+    pub title: &'a str,
+    /// Sample times (s), non-decreasing, at least one.
+    pub t: &'a [f64],
+    /// Heading (rad) at each sample; wrapped to `[0, 2π)` for drawing, the line broken at wraps.
+    pub heading: &'a [f64],
+    /// Per time sample, the conflicting arcs as `(lo, hi)` (rad): `lo` in `[0, 2π)`, `hi = lo +
+    /// width` may exceed 2π (the part above 2π is drawn wrapped to the bottom).
+    pub bands: &'a [Vec<(f64, f64)>],
+}
 
 /// Fill of the conflicting-heading bands (opaque, so adjacent columns leave no seams).
 const BAND: RGBColor = RGBColor(246, 180, 170);
@@ -37,8 +52,14 @@ const HEADING: RGBColor = RGBColor(0, 0, 0);
 /// The heading is wrapped to `[0, 2π)`; where it wraps the line leaves through one edge and
 /// comes back through the other, with no vertical jump drawn.
 pub fn draw_bands(fig: &BandsFigure, stem: &Path) -> Result<(), PlotError> {
-    validate_fig(fig).map_err(|e| e.at(stem))?;
-    render(fig, stem)
+    to_files(fig, stem)
+}
+
+/// Renders the figure [`draw_bands`] draws to memory instead of files: the same SVG and PNG
+/// bytes it would write. The input is checked the same way and gives the same errors, with an
+/// empty `path`.
+pub fn render_bands(fig: &BandsFigure) -> Result<Rendered, PlotError> {
+    to_memory(fig, None)
 }
 
 fn validate_fig(fig: &BandsFigure) -> Result<(), InputError> {
@@ -178,6 +199,10 @@ fn pi_label(v: &f64) -> String {
 }
 
 impl Scene for BandsFigure<'_> {
+    fn validate(&self) -> Result<(), InputError> {
+        validate_fig(self)
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> AreaResult<DB> {
         let (area, legend_area) = page(root, self.title)?;
         let n = self.t.len();

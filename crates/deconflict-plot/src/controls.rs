@@ -10,10 +10,23 @@ use plotters::prelude::*;
 use crate::error::{InputError, PlotError};
 use crate::geom::clip_y;
 use crate::legend::{self, Entry, Key};
-use crate::render::{render, AreaResult, Scene};
+use crate::render::{to_files, to_memory, Rendered};
+use crate::scene::{AreaResult, Scene};
 use crate::style::{chart_builder, colour, mesh, page, INK, REFERENCE};
+use crate::track::Track;
 use crate::validate;
-use crate::ControlsFigure;
+
+/// The paper's Fig. 6 / Fig. 8: turn rates against time. See [`draw_controls`].
+#[derive(Debug, Clone, Copy)]
+pub struct ControlsFigure<'a> {
+    /// Title above the chart.
+    pub title: &'a str,
+    /// Plots `u` (solid) and `u_desired` (dashed) against `t`, one colour per vehicle
+    /// ([`palette`](crate::palette)`(i)` for track `i`). At least one.
+    pub tracks: &'a [Track],
+    /// Turn-rate limit (rad/s), `> 0`: the y range is `[-1.1 u_max, 1.1 u_max]`.
+    pub u_max: f64,
+}
 
 /// Draws each vehicle's flown turn rate `u` (solid) and desired turn rate `u_desired` (dashed)
 /// against time (the paper's Fig. 6 and Fig. 8) to `stem.svg` and `stem.png`.
@@ -24,8 +37,14 @@ use crate::ControlsFigure;
 /// (an unsaturated desired control can be large) are cut at the frame, not flattened onto it.
 /// `u_max` must be finite and `> 0`. The x range spans all tracks' times.
 pub fn draw_controls(fig: &ControlsFigure, stem: &Path) -> Result<(), PlotError> {
-    validate_fig(fig).map_err(|e| e.at(stem))?;
-    render(fig, stem)
+    to_files(fig, stem)
+}
+
+/// Renders the figure [`draw_controls`] draws to memory instead of files: the same SVG and PNG
+/// bytes it would write. The input is checked the same way and gives the same errors, with an
+/// empty `path`.
+pub fn render_controls(fig: &ControlsFigure) -> Result<Rendered, PlotError> {
+    to_memory(fig, None)
 }
 
 fn validate_fig(fig: &ControlsFigure) -> Result<(), InputError> {
@@ -37,6 +56,10 @@ fn validate_fig(fig: &ControlsFigure) -> Result<(), InputError> {
 }
 
 impl Scene for ControlsFigure<'_> {
+    fn validate(&self) -> Result<(), InputError> {
+        validate_fig(self)
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> AreaResult<DB> {
         let (area, legend_area) = page(root, self.title)?;
         let t0 = self

@@ -5,7 +5,7 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::render::AreaResult;
+use crate::scene::AreaResult;
 use crate::style::{triangle, FONT, LEGEND_SIZE};
 
 /// What is drawn in front of a legend entry's text.

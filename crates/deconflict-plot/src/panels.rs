@@ -12,7 +12,8 @@ use plotters::prelude::*;
 
 use crate::error::{InputError, PlotError};
 use crate::legend::{self, Entry, Key};
-use crate::render::{render, AreaResult, Scene};
+use crate::render::{to_files, to_memory, Rendered};
+use crate::scene::{AreaResult, Scene};
 use crate::style::{
     colour, page, AXIS_DESC_SIZE, FONT, GRID_BOLD, GRID_LIGHT, INK, REFERENCE, TICK_SIZE,
 };
@@ -97,8 +98,14 @@ pub struct PanelsFigure<'a> {
 /// every series index below `series_labels.len()`; otherwise the error names the field (e.g.
 /// `panels[2].series[0].points[5].x`). A panel without points is drawn empty.
 pub fn draw_panels(fig: &PanelsFigure, stem: &Path) -> Result<(), PlotError> {
-    validate_fig(fig).map_err(|e| e.at(stem))?;
-    render(fig, stem)
+    to_files(fig, stem)
+}
+
+/// Renders the figure [`draw_panels`] draws to memory instead of files: the same SVG and PNG
+/// bytes it would write. The input is checked the same way and gives the same errors, with an
+/// empty `path`.
+pub fn render_panels(fig: &PanelsFigure) -> Result<Rendered, PlotError> {
+    to_memory(fig, None)
 }
 
 fn validate_fig(fig: &PanelsFigure) -> Result<(), InputError> {
@@ -342,6 +349,10 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
 }
 
 impl Scene for PanelsFigure<'_> {
+    fn validate(&self) -> Result<(), InputError> {
+        validate_fig(self)
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> AreaResult<DB> {
         let (area, legend_area) = page(root, self.title)?;
         let k = self.panels.len();

@@ -1,16 +1,17 @@
-//! From a figure to files: the embedded font, rendering to SVG text and to an RGB buffer, PNG
-//! encoding, and whole-file writes (temporary file in the same directory, then rename).
+//! From a figure to bytes and files: the embedded font, rendering to SVG text and to an RGB
+//! buffer, PNG encoding, and whole-file writes (temporary file in the same directory, then
+//! rename).
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::OnceLock;
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 
 use crate::error::PlotError;
+use crate::scene::Scene;
 use crate::style::{FONT, HEIGHT, WIDTH};
 
 /// DejaVu Sans, embedded so that text renders identically on any machine, with no system fonts
@@ -23,14 +24,25 @@ fn ensure_font() -> bool {
     *REGISTERED.get_or_init(|| register_font(FONT, FontStyle::Normal, DEJAVU_SANS).is_ok())
 }
 
-/// The error type of a drawing-area operation on backend `DB`.
-pub(crate) type AreaResult<DB> =
-    Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+/// A figure rendered in memory: the bytes a `draw_*` function writes to `stem.svg` and
+/// `stem.png`, returned by the `render_*` functions (e.g.
+/// [`render_trajectories`](crate::render_trajectories)) without touching the file system.
+#[derive(Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct Rendered {
+    /// The SVG document (1000 x 800 user units), UTF-8 text.
+    pub svg: String,
+    /// The PNG file (1000 x 800 pixels, 8-bit RGB).
+    pub png: Vec<u8>,
+}
 
-/// A figure that can draw itself on any backend (SVG text or RGB bitmap).
-pub(crate) trait Scene {
-    /// Draws the whole figure on `root`, a `WIDTH` x `HEIGHT` area.
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> AreaResult<DB>;
+impl std::fmt::Debug for Rendered {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Rendered")
+            .field("svg", &format_args!("<{} bytes>", self.svg.len()))
+            .field("png", &format_args!("<{} bytes>", self.png.len()))
+            .finish()
+    }
 }
 
 /// `stem` with `.ext` appended (not replacing an extension: `fig.5` becomes `fig.5.svg`).
@@ -41,11 +53,13 @@ fn with_suffix(stem: &Path, ext: &str) -> PathBuf {
     PathBuf::from(s)
 }
 
-/// Renders `scene` to `stem.svg` and `stem.png`. Both are rendered in memory first, so a drawing
-/// failure leaves no file behind; each file is then written whole.
-pub(crate) fn render(scene: &impl Scene, stem: &Path) -> Result<(), PlotError> {
-    let svg_path = with_suffix(stem, "svg");
-    let png_path = with_suffix(stem, "png");
+/// Validates `scene` and renders it to memory. Errors name `stem` (input errors) or the file
+/// being rendered (`stem.svg`, `stem.png`); without a stem their paths are empty. A drawing
+/// failure leaves nothing half-made: either both renderings are returned or an error.
+pub(crate) fn to_memory(scene: &impl Scene, stem: Option<&Path>) -> Result<Rendered, PlotError> {
+    scene.validate().map_err(|e| e.at(stem))?;
+    let file = |ext: &str| stem.map(|s| with_suffix(s, ext)).unwrap_or_default();
+    let (svg_path, png_path) = (file("svg"), file("png"));
     if !ensure_font() {
         return Err(PlotError::Draw {
             path: png_path,
@@ -66,12 +80,18 @@ pub(crate) fn render(scene: &impl Scene, stem: &Path) -> Result<(), PlotError> {
         root.present().map_err(draw_err(&png_path))?;
     }
     let png = encode_png(&rgb, WIDTH, HEIGHT).map_err(|e| PlotError::Encode {
-        path: png_path.clone(),
+        path: png_path,
         message: e.to_string(),
     })?;
+    Ok(Rendered { svg, png })
+}
 
-    write_whole(&svg_path, svg.as_bytes())?;
-    write_whole(&png_path, &png)
+/// Renders `scene` to `stem.svg` and `stem.png`. Both are rendered in memory first
+/// ([`to_memory`]), so a drawing failure leaves no file behind; each file is then written whole.
+pub(crate) fn to_files(scene: &impl Scene, stem: &Path) -> Result<(), PlotError> {
+    let Rendered { svg, png } = to_memory(scene, Some(stem))?;
+    write_whole(&with_suffix(stem, "svg"), svg.as_bytes())?;
+    write_whole(&with_suffix(stem, "png"), &png)
 }
 
 /// Maps a drawing error on `path` to [`PlotError::Draw`].

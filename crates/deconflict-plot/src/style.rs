@@ -4,12 +4,8 @@ use plotters::coord::ranged1d::ValueFormatter;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::render::AreaResult;
+use crate::scene::{Area, AreaError, AreaResult};
 
-/// A pixel-addressed drawing area.
-pub(crate) type Area<DB> = DrawingArea<DB, Shift>;
-/// The error of a drawing-area operation on backend `DB`.
-pub(crate) type AreaError<DB> = DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>;
 /// A tick-label formatter.
 pub(crate) type TickFormat<'c, V> = &'c dyn Fn(&V) -> String;
 

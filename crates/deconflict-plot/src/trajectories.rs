@@ -10,10 +10,26 @@ use plotters::prelude::*;
 use crate::error::{InputError, PlotError};
 use crate::geom::{circle, equal_aspect, interp, marker_times, Bbox};
 use crate::legend::{self, Entry, Key};
-use crate::render::{render, AreaResult, Scene};
+use crate::render::{to_files, to_memory, Rendered};
+use crate::scene::{AreaResult, Scene};
 use crate::style::{chart_builder, colour, lighten, mesh, page, triangle, INK};
+use crate::track::Track;
 use crate::validate;
-use crate::TrajectoryFigure;
+
+/// The paper's Fig. 5 / Fig. 7: paths in the plane. See [`draw_trajectories`].
+#[derive(Debug, Clone, Copy)]
+pub struct TrajectoryFigure<'a> {
+    /// Title above the chart.
+    pub title: &'a str,
+    /// One track per vehicle; track `i` is drawn in [`palette`](crate::palette)`(i)`. At least one.
+    pub tracks: &'a [Track],
+    /// Vehicles are drawn as circles of this radius (units), normally `d_sep / 2`; `>= 0`, where
+    /// 0 draws no circles.
+    pub circle_radius: f64,
+    /// Circles are drawn every this many seconds along each track (s), plus at its start and
+    /// end; `> 0`, `f64::INFINITY` for start and end only.
+    pub circle_every: f64,
+}
 
 /// Most vehicle circles drawn along one track; a smaller `circle_every` is an input error.
 const MAX_CIRCLES_PER_TRACK: f64 = 10_000.0;
@@ -35,8 +51,14 @@ const CIRCLE_SEGMENTS: usize = 72;
 /// 10 000 circles per track. The parent directory of `stem` must exist; files are written whole
 /// (temporary file, then rename).
 pub fn draw_trajectories(fig: &TrajectoryFigure, stem: &Path) -> Result<(), PlotError> {
-    validate_fig(fig).map_err(|e| e.at(stem))?;
-    render(fig, stem)
+    to_files(fig, stem)
+}
+
+/// Renders the figure [`draw_trajectories`] draws to memory instead of files: the same SVG and PNG
+/// bytes it would write. The input is checked the same way and gives the same errors, with an
+/// empty `path`.
+pub fn render_trajectories(fig: &TrajectoryFigure) -> Result<Rendered, PlotError> {
+    to_memory(fig, None)
 }
 
 fn validate_fig(fig: &TrajectoryFigure) -> Result<(), InputError> {
@@ -74,6 +96,10 @@ fn validate_fig(fig: &TrajectoryFigure) -> Result<(), InputError> {
 }
 
 impl Scene for TrajectoryFigure<'_> {
+    fn validate(&self) -> Result<(), InputError> {
+        validate_fig(self)
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> AreaResult<DB> {
         let (area, legend_area) = page(root, self.title)?;
 

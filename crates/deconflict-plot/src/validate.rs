@@ -1,7 +1,7 @@
 //! Input checks shared by the figures. Every check names the field as spelt in Rust.
 
 use crate::error::InputError;
-use crate::Track;
+use crate::track::Track;
 
 /// `v` is non-empty-or-matching and all finite: `v.len() == len` and no NaN or infinity.
 pub(crate) fn series(field: &str, v: &[f64], len: usize, ctx: &str) -> Result<(), InputError> {

@@ -78,9 +78,10 @@ fn main() {
             let p = Vec2::from_angle(bearing) * distance;
             for ki in 0..n {
                 for kj in 0..n {
-                    let a = VehicleState::new(0.0, 0.0, ki as f64 * TAU / n as f64, 1.0).unwrap();
-                    let b =
-                        VehicleState::new(p.x, p.y, kj as f64 * TAU / n as f64, speed_j).unwrap();
+                    let a = VehicleState::at(0.0, 0.0).with_heading(ki as f64 * TAU / n as f64);
+                    let b = VehicleState::at(p.x, p.y)
+                        .with_heading(kj as f64 * TAU / n as f64)
+                        .with_speed(speed_j);
                     total += 1;
                     let c = closest(Box::new(Deconflict), a, b);
                     paper.0 += usize::from(c < 2.0);

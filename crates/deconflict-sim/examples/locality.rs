@@ -32,7 +32,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // shared VM) shows in both columns alike.
     let mut worlds = Vec::new();
     for keep in [false, true] {
-        let mut world = Scenario::parse(&text, "locality")?.world()?;
+        let mut world =
+            Scenario::parse(&text, "locality", &deconflict_sim::Registry::laws())?.world()?;
         world.keep_spatial_order(keep);
         worlds.push(world);
     }

@@ -8,8 +8,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let vehicles = (0..6)
         .map(|k| {
             let a = k as f64 * std::f64::consts::TAU / 6.0;
-            let start =
-                VehicleState::new(8.0 * a.cos(), 8.0 * a.sin(), a + std::f64::consts::PI, 1.0)?;
+            let start = VehicleState::at(8.0 * a.cos(), 8.0 * a.sin())
+                .with_heading(a + std::f64::consts::PI);
             Ok(Vehicle {
                 id: k,
                 start,

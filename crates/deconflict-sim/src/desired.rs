@@ -1,6 +1,7 @@
 //! Desired (outer-loop) controllers: what a vehicle would do if it were alone (Sec. II's u_d).
 
-use deconflict::{wrap_to_pi, Vec2, VehicleState};
+use deconflict::angle::wrap_to_pi;
+use deconflict::{Vec2, VehicleState};
 
 /// An outer-loop controller producing the desired turn rate u_d.
 ///
@@ -206,7 +207,7 @@ impl DesiredController for ConstantTurn {
 ///     }
 /// }
 ///
-/// let own = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
+/// let own = VehicleState::at(0.0, 0.0);
 /// let inline = Desired::from(ConstantTurn { rate: 0.1 });
 /// let custom = Desired::custom(Weave);
 /// assert_eq!(inline.desired(&own, 0.0), 0.1);

@@ -14,6 +14,15 @@ pub enum SimError {
         /// What is wrong, with the value.
         message: String,
     },
+    /// The control law refused a value (a vehicle's state, the parameters); `context` says
+    /// whose.
+    #[error("invalid {context}: {source}")]
+    Law {
+        /// The vehicle or object, e.g. "vehicle 3" or "params".
+        context: String,
+        /// The law's error, naming the field.
+        source: deconflict::Error,
+    },
     /// A scenario or snapshot file could not be read or parsed.
     #[error("{}: {message}", path.display())]
     File {
@@ -33,14 +42,24 @@ pub enum SimError {
 }
 
 impl SimError {
-    pub(crate) fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
+    /// A value failed validation: `field` and what is wrong with it.
+    pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
         SimError::Invalid {
             field: field.into(),
             message: message.into(),
         }
     }
 
-    pub(crate) fn file(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
+    /// The law refused a value of `context` (a vehicle, the parameters).
+    pub fn law(context: impl Into<String>, source: deconflict::Error) -> Self {
+        SimError::Law {
+            context: context.into(),
+            source,
+        }
+    }
+
+    /// A file could not be read or parsed.
+    pub fn file(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
         SimError::File {
             path: path.into(),
             message: message.into(),

@@ -33,7 +33,7 @@ mod tests {
 
     #[test]
     fn quarter_circle_ends_where_geometry_says() {
-        let s = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
+        let s = VehicleState::at(0.0, 0.0);
         let end = advance(&s, 1.0, core::f64::consts::FRAC_PI_2);
         assert!((end.position.x - 1.0).abs() < 1e-12);
         assert!((end.position.y - 1.0).abs() < 1e-12);
@@ -41,7 +41,9 @@ mod tests {
 
     #[test]
     fn many_small_steps_equal_one_large_step() {
-        let s = VehicleState::new(1.0, -2.0, 0.3, 1.5).unwrap();
+        let s = VehicleState::at(1.0, -2.0)
+            .with_heading(0.3)
+            .with_speed(1.5);
         let mut t = s;
         for _ in 0..1000 {
             t = advance(&t, -0.7, 0.001);
@@ -52,7 +54,7 @@ mod tests {
 
     #[test]
     fn straight_flight_is_exact() {
-        let s = VehicleState::new(0.0, 0.0, 0.0, 2.0).unwrap();
+        let s = VehicleState::at(0.0, 0.0).with_speed(2.0);
         let end = advance(&s, 0.0, 0.5);
         assert_eq!(end.position, Vec2::new(1.0, 0.0));
     }

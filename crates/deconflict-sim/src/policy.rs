@@ -1,77 +1,100 @@
 //! Avoidance policies: the plug-in point where the paper's law and the baselines meet the
-//! same vehicles. A policy maps (own state, u_d, sensed vehicles) to a turn rate.
+//! same vehicles. A policy maps (own state, u_d, what the vehicle senses) to a turn rate.
+//!
+//! The engine knows only this trait and the laws of the core crate (the paper's law, its
+//! `deconflict-live` extension, no avoidance); baselines live in their own crate and reach
+//! the engine through a registry of methods. The γ± diagnostics of every run come from the
+//! engine: a policy that steers by its own cones reports theirs, and for every other policy
+//! the engine evaluates the paper's law beside it, once.
 
-use deconflict::{Controller, Error, Neighbour, Params, Vec2, VehicleState};
+use std::any::Any;
 
-/// What one vehicle flies for one step, and the avoidance diagnostics of the paper's law.
+use deconflict::{Controller, Error, Gammas, Live, Params, Sensing, VehicleState};
+
+/// What one vehicle flies for one step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Command {
     /// Turn rate flown over the step, rad/s, within ±u_max.
     pub u: f64,
     /// Desired turn rate after saturation (eq. (28)/(42)), rad/s.
     pub u_desired: f64,
-    /// γ⁺ of the paper's law for this vehicle (diagnostic for every policy), rad.
-    pub gamma_plus: f64,
-    /// γ⁻, rad.
-    pub gamma_minus: f64,
-    /// The own heading is inside a united cone (the law's view, incl. inside-d_sep cones).
-    pub in_conflict: bool,
-    /// The command equals the desired control (within 1e-12 rad/s).
+    /// The command equals the desired control (within the policy's tolerance, ≤ 1e-9 rad/s).
     pub follows_desired: bool,
+    /// γ± of the cone law the policy steers by, if it steers by one (the paper's law and
+    /// its variants); `None` lets the engine supply the paper's law's as a diagnostic.
+    pub gammas: Option<Gammas>,
 }
 
-/// Per-thread scratch space handed to policies, reused across vehicles and steps.
-#[derive(Clone, Debug)]
+impl Command {
+    /// The command a decision of the paper's law (or of its extension) flies, with its γ±.
+    pub fn of_decision(d: &deconflict::Decision) -> Self {
+        Command {
+            u: d.u,
+            u_desired: d.u_desired,
+            follows_desired: d.follows_desired() || (d.u - d.u_desired).abs() <= 1e-12,
+            gammas: Some(d.gammas),
+        }
+    }
+
+    /// Overrides the command with the desired control limited to ±u_max (a non-cooperative
+    /// vehicle, or the `none` baseline); γ± are kept.
+    pub fn fly_desired(&mut self, u_max: f64, u_desired: f64) {
+        self.u = u_desired.clamp(-u_max, u_max);
+        self.u_desired = self.u;
+        self.follows_desired = true;
+    }
+}
+
+/// Per-thread scratch space handed to policies, reused across vehicles and steps: the
+/// paper's controller with its buffers, and one slot for a policy's own buffers.
+#[derive(Debug)]
 pub struct Scratch {
-    /// The paper's controller with its buffers (always present: it supplies diagnostics).
-    pub controller: Controller,
-    /// Buffer for ORCA's neighbour list.
-    pub agents: Vec<std::borrow::Cow<'static, dodgy_2d::Agent>>,
-    /// The `deconflict-live` controller, made on first use from `controller`'s parameters.
-    pub live: Option<Controller>,
+    controller: Controller,
+    slot: Option<Box<dyn Any + Send>>,
 }
 
 impl Scratch {
-    /// Scratch for `params`.
+    /// Scratch for a world with `params`.
     pub fn new(params: Params) -> Result<Self, Error> {
         Ok(Scratch {
             controller: Controller::new(params)?,
-            agents: Vec::new(),
-            live: None,
+            slot: None,
         })
     }
-}
 
-/// What a vehicle senses in one step, as the world hands it to a policy.
-#[derive(Clone, Copy, Debug)]
-pub struct Sensing<'a> {
-    /// The sensed vehicles; with `skip`, a list shared by all vehicles that includes the
-    /// own one (all-to-all sensing).
-    pub neighbours: &'a [Neighbour],
-    /// Index of the own entry in a shared `neighbours` list, to be skipped.
-    pub skip: Option<usize>,
-    /// e(ψ_i), the own unit heading vector (`Vec2::from_angle(own.heading)`).
-    pub own_direction: Vec2,
-}
-
-impl<'a> Sensing<'a> {
-    /// The sensed vehicles without the own entry, in list order.
-    pub fn others(&self) -> impl Iterator<Item = &'a Neighbour> + Clone + 'a {
-        let skip = self.skip;
-        self.neighbours
-            .iter()
-            .enumerate()
-            .filter(move |&(j, _)| Some(j) != skip)
-            .map(|(_, n)| n)
+    /// The world's parameters.
+    pub fn params(&self) -> &Params {
+        self.controller.params()
     }
 
-    /// A vehicle's own list of what it senses (nothing to skip).
-    pub fn list(own: &VehicleState, neighbours: &'a [Neighbour]) -> Self {
-        Sensing {
-            neighbours,
-            skip: None,
-            own_direction: Vec2::from_angle(own.heading),
+    /// The paper's law with the world's parameters.
+    pub fn controller(&mut self) -> &mut Controller {
+        &mut self.controller
+    }
+
+    /// The policy's own buffers of type `T`, made with `T::default()` on first use (or
+    /// when the slot held another type: a scratch handed from one policy to another).
+    pub fn buffers<T: Default + Send + 'static>(&mut self) -> &mut T {
+        let fresh = !self.slot.as_ref().is_some_and(|b| b.is::<T>());
+        if fresh {
+            self.slot = Some(Box::new(T::default()));
         }
+        match self.slot.as_mut().and_then(|b| b.downcast_mut::<T>()) {
+            Some(t) => t,
+            // Unreachable: the slot was just filled with a T.
+            None => unreachable!("scratch slot holds a {}", std::any::type_name::<T>()),
+        }
+    }
+
+    /// The paper's law's γ± for `own` (the engine's diagnostic for policies without cones;
+    /// also the check of every input: the first bad value is a named error).
+    pub fn paper_gammas(
+        &mut self,
+        own: &VehicleState,
+        u_desired: f64,
+        sensing: Sensing<'_>,
+    ) -> Result<Gammas, Error> {
+        Ok(self.controller.decide(own, u_desired, sensing)?.gammas)
     }
 }
 
@@ -80,12 +103,15 @@ pub trait Avoidance: Send + Sync + core::fmt::Debug {
     /// Short name for reports, e.g. "deconflict".
     fn name(&self) -> &'static str;
 
-    /// The command for `own` given its unsaturated desired turn rate and what the world
-    /// senses for it: its own list, or a list shared by all vehicles with the own entry in it
-    /// (all-to-all sensing; [`Sensing::others`] leaves that entry out). Must depend only on
-    /// its arguments (decentralized, deterministic), and give the same command for a shared
+    /// The command for `own` given its unsaturated desired turn rate and what it senses:
+    /// its own list, or a list shared by all vehicles with the own entry in it (all-to-all
+    /// sensing; [`Sensing::others`] leaves that entry out). Must depend only on its
+    /// arguments (decentralized, deterministic), and give the same command for a shared
     /// list as for the same list without the own entry.
-    fn command_sensing(
+    ///
+    /// Unless [`Avoidance::steers_by_cones`], the engine has checked the inputs with the
+    /// paper's law before the call.
+    fn command(
         &self,
         scratch: &mut Scratch,
         own: &VehicleState,
@@ -94,23 +120,41 @@ pub trait Avoidance: Send + Sync + core::fmt::Debug {
         dt: f64,
     ) -> Result<Command, Error>;
 
-    /// The extension's options, for a policy that flies `deconflict-live` (recorded in
-    /// `metrics.json`); `None` for every other policy.
-    fn live(&self) -> Option<deconflict::Live> {
-        None
+    /// `true` for a policy that steers by collision cones and reports their γ± in
+    /// [`Command::gammas`] (it then also checks its inputs). Otherwise the engine evaluates
+    /// the paper's law beside the policy for the γ± diagnostics.
+    fn steers_by_cones(&self) -> bool {
+        false
     }
 
-    /// [`Avoidance::command_sensing`] on a list of the sensed vehicles alone.
-    fn command(
-        &self,
-        scratch: &mut Scratch,
-        own: &VehicleState,
-        u_desired: f64,
-        sensed: &[Neighbour],
-        dt: f64,
-    ) -> Result<Command, Error> {
-        self.command_sensing(scratch, own, u_desired, Sensing::list(own, sensed), dt)
+    /// The extension's options, for a policy that flies `deconflict-live` (recorded in
+    /// `metrics.json`); `None` for every other policy.
+    fn live(&self) -> Option<Live> {
+        None
     }
+}
+
+/// The command of `policy` for `own`, with γ±: the policy's own or the paper's law's. What
+/// the engine runs for each vehicle and step; tests and tools call it to get the same.
+pub fn command_with_gammas(
+    policy: &dyn Avoidance,
+    scratch: &mut Scratch,
+    own: &VehicleState,
+    u_desired: f64,
+    sensing: Sensing<'_>,
+    dt: f64,
+) -> Result<(Command, Gammas), Error> {
+    let diagnostic = if policy.steers_by_cones() {
+        None
+    } else {
+        Some(scratch.paper_gammas(own, u_desired, sensing)?)
+    };
+    let command = policy.command(scratch, own, u_desired, sensing, dt)?;
+    let gammas = match (command.gammas, diagnostic) {
+        (Some(g), _) | (None, Some(g)) => g,
+        (None, None) => scratch.paper_gammas(own, u_desired, sensing)?,
+    };
+    Ok((command, gammas))
 }
 
 /// The paper's law, eqs. (21)–(29), through [`deconflict::Controller`].
@@ -122,7 +166,7 @@ impl Avoidance for Deconflict {
         "deconflict"
     }
 
-    fn command_sensing(
+    fn command(
         &self,
         scratch: &mut Scratch,
         own: &VehicleState,
@@ -130,37 +174,13 @@ impl Avoidance for Deconflict {
         sensing: Sensing<'_>,
         _dt: f64,
     ) -> Result<Command, Error> {
-        Ok(command_of(&decide_sensing(
-            scratch, own, u_desired, sensing,
-        )?))
+        Ok(Command::of_decision(
+            &scratch.controller.decide(own, u_desired, sensing)?,
+        ))
     }
-}
 
-/// The paper's law's decision on what the world senses for `own`.
-pub(crate) fn decide_sensing(
-    scratch: &mut Scratch,
-    own: &VehicleState,
-    u_desired: f64,
-    sensing: Sensing<'_>,
-) -> Result<deconflict::Decision, Error> {
-    scratch.controller.decide_prepared(
-        own,
-        sensing.own_direction,
-        u_desired,
-        sensing.neighbours,
-        sensing.skip,
-    )
-}
-
-/// The command the paper's law's decision `d` flies.
-pub(crate) fn command_of(d: &deconflict::Decision) -> Command {
-    Command {
-        u: d.u,
-        u_desired: d.u_desired,
-        gamma_plus: d.gamma_plus(),
-        gamma_minus: d.gamma_minus(),
-        in_conflict: d.in_conflict(),
-        follows_desired: d.follows_desired() || (d.u - d.u_desired).abs() <= 1e-12,
+    fn steers_by_cones(&self) -> bool {
+        true
     }
 }
 
@@ -173,7 +193,46 @@ impl Avoidance for NoAvoidance {
         "none"
     }
 
-    fn command_sensing(
+    fn command(
+        &self,
+        scratch: &mut Scratch,
+        _own: &VehicleState,
+        u_desired: f64,
+        _sensing: Sensing<'_>,
+        _dt: f64,
+    ) -> Result<Command, Error> {
+        let mut c = Command {
+            u: 0.0,
+            u_desired: 0.0,
+            follows_desired: true,
+            gammas: None,
+        };
+        c.fly_desired(scratch.params().u_max, u_desired);
+        Ok(c)
+    }
+}
+
+/// The paper's law with u_d saturated by eq. (42) before the law:
+///
+/// ```text
+/// −right_fraction · u_max ≤ u_d ≤ u_max                                     (42)
+/// ```
+/// Sec. IV-C: two vehicles flying side by side, each kept by the other's cone from turning
+/// toward it with equal and opposite saturated u_d, fly parallel forever; favouring left turns
+/// breaks that symmetry. Since the world's controller saturates symmetrically, limiting u_d
+/// first is exactly eq. (42). The γ diagnostics are the law's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AsymmetricDeconflict {
+    /// Fraction of u_max allowed for desired right turns, in [0, 1] (paper: ½).
+    pub right_fraction: f64,
+}
+
+impl Avoidance for AsymmetricDeconflict {
+    fn name(&self) -> &'static str {
+        "deconflict-asymmetric"
+    }
+
+    fn command(
         &self,
         scratch: &mut Scratch,
         own: &VehicleState,
@@ -181,84 +240,71 @@ impl Avoidance for NoAvoidance {
         sensing: Sensing<'_>,
         dt: f64,
     ) -> Result<Command, Error> {
-        let mut c = Deconflict.command_sensing(scratch, own, u_desired, sensing, dt)?;
-        fly_desired(&mut c, scratch.controller.params().u_max, u_desired);
-        Ok(c)
+        let u_max = scratch.params().u_max;
+        let limited = u_desired.clamp(-self.right_fraction * u_max, u_max);
+        Deconflict.command(scratch, own, limited, sensing, dt)
+    }
+
+    fn steers_by_cones(&self) -> bool {
+        true
     }
 }
 
-/// Overrides a command with the desired control limited to ±u_max (a non-cooperative
-/// vehicle, or the `none` baseline).
-pub fn fly_desired(c: &mut Command, u_max: f64, u_desired: f64) {
-    c.u = u_desired.clamp(-u_max, u_max);
-    c.u_desired = c.u;
-    c.follows_desired = true;
+/// `deconflict-live`: the paper's law with the options of [`deconflict::Live`] (finite
+/// horizon, near field, shared rotation sense, widening; `docs/beyond-the-paper.md`). The γ
+/// diagnostics are those of the extended law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeconflictLive {
+    /// The extension's options; [`Live::PAPER`] flies the paper's law.
+    pub live: Live,
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::rng::SplitMix64;
-
-    /// Every policy gives the same command on a shared list with the own entry skipped as
-    /// on the list without it (the world hands all-to-all sensing over as a shared list).
-    #[test]
-    fn shared_lists_give_the_same_command() {
-        let mut rng = SplitMix64::new(7);
-        let mut scratch = Scratch::new(Params::default()).unwrap();
-        let variants: [(&str, Box<dyn Avoidance>); 2] = [
-            (
-                "deconflict-asymmetric",
-                Box::new(crate::variants::AsymmetricDeconflict {
-                    right_fraction: 0.5,
-                }),
-            ),
-            (
-                "orca-margin",
-                Box::new(crate::variants::OrcaWithMargin {
-                    orca: crate::orca::Orca::default(),
-                    margin: 0.2,
-                }),
-            ),
-        ];
-        let named = [
-            "deconflict",
-            "deconflict-live",
-            "none",
-            "orca",
-            "cbf",
-            "bands",
-        ]
-        .map(|name| {
-            let policy = crate::scenario::policy_by_name(name, &Params::default()).unwrap();
-            (name, policy)
-        });
-        for (name, policy) in named.into_iter().chain(variants) {
-            for case in 0..200 {
-                let own = VehicleState::new(0.0, 0.0, rng.range(-3.0, 3.0), 1.0).unwrap();
-                let list: Vec<Neighbour> = (0..case % 9)
-                    .map(|_| {
-                        let p = Vec2::from_angle(rng.range(0.0, 6.3)) * rng.range(1.0, 12.0);
-                        let s = VehicleState::new(p.x, p.y, rng.range(-3.0, 3.0), 1.0).unwrap();
-                        Neighbour::from_state(&s, 2.0)
-                    })
-                    .collect();
-                let skip = case % (list.len() + 1);
-                let mut shared = list.clone();
-                shared.insert(skip, Neighbour::from_state(&own, 2.0));
-                let alone = policy
-                    .command(&mut scratch, &own, 0.1, &list, 0.01)
-                    .unwrap();
-                let sensing = Sensing {
-                    neighbours: &shared,
-                    skip: Some(skip),
-                    own_direction: Vec2::from_angle(own.heading),
-                };
-                let via_shared = policy
-                    .command_sensing(&mut scratch, &own, 0.1, sensing, 0.01)
-                    .unwrap();
-                assert_eq!(via_shared, alone, "{name}, case {case}");
-            }
+impl DeconflictLive {
+    /// The recommended options for the world's u_max and ε ([`Live::recommended`]).
+    pub fn recommended(params: &Params) -> Self {
+        DeconflictLive {
+            live: Live::recommended(params.u_max, params.epsilon),
         }
+    }
+}
+
+/// The live controller of one thread, rebuilt when the options change.
+#[derive(Debug, Default)]
+struct LiveController(Option<Controller>);
+
+impl Avoidance for DeconflictLive {
+    fn name(&self) -> &'static str {
+        "deconflict-live"
+    }
+
+    fn live(&self) -> Option<Live> {
+        Some(self.live)
+    }
+
+    fn steers_by_cones(&self) -> bool {
+        true
+    }
+
+    fn command(
+        &self,
+        scratch: &mut Scratch,
+        own: &VehicleState,
+        u_desired: f64,
+        sensing: Sensing<'_>,
+        _dt: f64,
+    ) -> Result<Command, Error> {
+        // The world's parameters with these options; validated only when the controller is
+        // (re)built, not on every call.
+        let params = Params {
+            live: self.live,
+            ..*scratch.params()
+        };
+        let controller = match &mut scratch.buffers::<LiveController>().0 {
+            Some(c) if *c.params() == params => c,
+            slot => slot.insert(Controller::new(params)?),
+        };
+        Ok(Command::of_decision(
+            &controller.decide(own, u_desired, sensing)?,
+        ))
     }
 }

@@ -8,15 +8,16 @@
 use std::path::Path;
 
 use core::f64::consts::{PI, TAU};
+use deconflict::pair::Relative;
 use deconflict::{Live, Params, Saturation, Vec2, VehicleState};
 use serde::Deserialize;
 
 use crate::desired::{bearing, ConstantTurn, Desired, PathFollowing, Waypoints};
 use crate::error::SimError;
 use crate::live_spec::LiveSpec;
-use crate::policy::{Avoidance, Deconflict, NoAvoidance};
+use crate::methods::{Method, MethodOptions, Registry, LIVE_LAW, PAPER_LAW};
+use crate::policy::Avoidance;
 use crate::rng::SplitMix64;
-use crate::variants::DeconflictLive;
 use crate::world::{Settings, Vehicle, World};
 
 /// A finite number (rejects NaN and ±∞ at parse time).
@@ -347,49 +348,30 @@ pub struct Scenario {
     pub settings: Settings,
     /// Seed.
     pub seed: u64,
-    /// Policy name.
-    pub policy: String,
+    /// The avoidance method (`policy = "…"`; default the paper's law).
+    pub method: Method,
     /// Options of `deconflict-live`, resolved (the paper's law for other policies).
     pub live: Live,
     file: ScenarioFile,
 }
 
-/// The avoidance policy for a name: "deconflict", "deconflict-live", "none", "orca", "cbf" or
-/// "bands" (each with its default parameters, those of `deconflict-live` for `params`;
-/// scenario files and campaigns can set them).
-pub fn policy_by_name(name: &str, params: &Params) -> Result<Box<dyn Avoidance>, SimError> {
-    match name {
-        "deconflict" => Ok(Box::new(Deconflict)),
-        "deconflict-live" => Ok(Box::new(DeconflictLive::recommended(params))),
-        "none" => Ok(Box::new(NoAvoidance)),
-        "orca" => Ok(Box::new(crate::orca::Orca::default())),
-        "cbf" => Ok(Box::new(crate::cbf::Cbf::default())),
-        "bands" => Ok(Box::new(crate::heading_bands::HeadingBands)),
-        other => Err(SimError::invalid(
-            "policy",
-            format!(
-                "unknown policy {other:?} (expected \"deconflict\", \"deconflict-live\", \"orca\", \"cbf\", \"bands\" or \"none\")"
-            ),
-        )),
-    }
-}
-
 impl Scenario {
     /// A fresh instance of the scenario's policy, with its options.
-    pub fn policy(&self) -> Result<Box<dyn Avoidance>, SimError> {
-        if self.policy == "deconflict-live" {
-            return Ok(Box::new(DeconflictLive { live: self.live }));
-        }
-        policy_by_name(&self.policy, &self.settings.params)
+    pub fn policy(&self) -> Box<dyn Avoidance> {
+        self.method.policy(&MethodOptions {
+            params: self.settings.params,
+            live: (self.method == LIVE_LAW).then_some(self.live),
+        })
     }
 
-    /// Reads and validates a scenario file.
-    pub fn load(path: &Path) -> Result<Self, SimError> {
-        load_file(path, Self::parse)
+    /// Reads and validates a scenario file; `policy` names are looked up in `methods`.
+    pub fn load(path: &Path, methods: &Registry) -> Result<Self, SimError> {
+        load_file(path, |text, stem| Self::parse(text, stem, methods))
     }
 
-    /// Parses scenario text; `default_name` names it if the text does not.
-    pub fn parse(text: &str, default_name: &str) -> Result<Self, SimError> {
+    /// Parses scenario text; `default_name` names it if the text does not, and `policy`
+    /// names are looked up in `methods`.
+    pub fn parse(text: &str, default_name: &str, methods: &Registry) -> Result<Self, SimError> {
         let file: ScenarioFile = toml::from_str(text)
             .map_err(|e| SimError::file("<scenario>", e.to_string().trim_end().to_string()))?;
         let p = file.params.clone();
@@ -419,9 +401,7 @@ impl Scenario {
                 _ => {}
             }
         }
-        params
-            .validate()
-            .map_err(|e| SimError::invalid("params", e.to_string()))?;
+        params.validate().map_err(|e| SimError::law("params", e))?;
         if file.vehicles.is_empty() && file.generate.is_empty() {
             return Err(SimError::invalid(
                 "vehicles",
@@ -436,10 +416,14 @@ impl Scenario {
                 ));
             }
         }
-        let policy = file.policy.clone().unwrap_or_else(|| "deconflict".into());
-        policy_by_name(&policy, &params)?;
-        let live = match (file.live, policy.as_str()) {
-            (spec, "deconflict-live") => spec.unwrap_or_default().resolve(&params, "live")?,
+        let method = match &file.policy {
+            Some(name) => methods.get(name, "policy")?,
+            None => PAPER_LAW,
+        };
+        let live = match (file.live, method.name) {
+            (spec, name) if name == LIVE_LAW.name => {
+                spec.unwrap_or_default().resolve(&params, "live")?
+            }
             (Some(_), other) => {
                 return Err(SimError::invalid(
                     "live",
@@ -461,7 +445,7 @@ impl Scenario {
                 .unwrap_or_else(|| default_name.to_string()),
             settings,
             seed: file.seed.unwrap_or(0),
-            policy,
+            method,
             live,
             file,
         })
@@ -489,8 +473,12 @@ impl Scenario {
                 });
             };
         for (k, v) in self.file.vehicles.iter().enumerate() {
-            let start = VehicleState::new(v.x.0, v.y.0, v.heading.0, v.speed.map_or(1.0, |s| s.0))
-                .map_err(|e| SimError::invalid(format!("vehicles[{k}]"), e.to_string()))?;
+            let start = VehicleState::at(v.x.0, v.y.0)
+                .with_heading(v.heading.0)
+                .with_speed(v.speed.map_or(1.0, |s| s.0));
+            start
+                .validate()
+                .map_err(|e| SimError::law(format!("vehicles[{k}]"), e))?;
             push(
                 &mut out,
                 start,
@@ -527,13 +515,13 @@ impl Scenario {
 
     /// A world for this scenario.
     pub fn world(&self) -> Result<World, SimError> {
-        World::with_policy(self.settings, self.vehicles()?, self.policy()?)
+        World::with_policy(self.settings, self.vehicles()?, self.policy())
     }
 }
 
 /// Reads `path` and parses it with `parse(text, file stem)`; every error is reported as the
 /// file's, with the field where the parser named one (scenario and campaign files alike).
-pub(crate) fn load_file<T>(
+pub fn load_file<T>(
     path: &Path,
     parse: impl FnOnce(&str, &str) -> Result<T, SimError>,
 ) -> Result<T, SimError> {
@@ -545,6 +533,7 @@ pub(crate) fn load_file<T>(
     parse(&text, &stem).map_err(|e| match e {
         SimError::File { message, .. } => SimError::file(path, message),
         SimError::Invalid { field, message } => SimError::file(path, format!("{field}: {message}")),
+        SimError::Law { context, source } => SimError::file(path, format!("{context}: {source}")),
         other => other,
     })
 }
@@ -594,7 +583,11 @@ fn center_of(c: &Option<[Finite; 2]>) -> Vec2 {
 }
 
 fn state(p: Vec2, heading: f64, speed: f64, field: &str) -> Result<VehicleState, SimError> {
-    VehicleState::new(p.x, p.y, heading, speed).map_err(|e| SimError::invalid(field, e.to_string()))
+    let state = VehicleState::at(p.x, p.y)
+        .with_heading(heading)
+        .with_speed(speed);
+    state.validate().map_err(|e| SimError::law(field, e))?;
+    Ok(state)
 }
 
 /// Rejection sampling of `n` points at least `spacing` apart; errors after many misses.
@@ -816,7 +809,8 @@ fn generate(
                     states.push(state(p, h, v, field)?);
                 }
                 let ok = (0..n.0).all(|a| {
-                    (a + 1..n.0).all(|b| deconflict::is_conflict(&states[a], &states[b], d_sep))
+                    (a + 1..n.0)
+                        .all(|b| Relative::between(&states[a], &states[b]).is_conflict(d_sep))
                 });
                 if ok {
                     for s in states {

@@ -90,13 +90,10 @@ pub fn parse_snapshot(text: &str) -> Result<Vec<SnapshotRow>, String> {
         if speed < 0.0 {
             return Err(format!("line {line}: field speed: {speed} must be >= 0"));
         }
-        let state = VehicleState::new(
-            number(columns[1], "x")?,
-            number(columns[2], "y")?,
-            number(columns[3], "heading")?,
-            speed,
-        )
-        .map_err(|e| format!("line {line}: {e}"))?;
+        let state = VehicleState::at(number(columns[1], "x")?, number(columns[2], "y")?)
+            .with_heading(number(columns[3], "heading")?)
+            .with_speed(speed);
+        state.validate().map_err(|e| format!("line {line}: {e}"))?;
         let u_desired = match u_col {
             Some(c) if !record.get(c).unwrap_or("").is_empty() => Some(number(c, "u_desired")?),
             _ => None,

@@ -6,17 +6,18 @@
 //! parallel (rayon); each vehicle's result depends only on the snapshot, so the output is
 //! bit-identical whatever the number of threads.
 
-use deconflict::{Neighbour, Params, Vec2, VehicleState};
+use deconflict::pair::Relative;
+use deconflict::{Gammas, Params, Sensed, Sensing, Vec2, VehicleState};
 use rayon::prelude::*;
 
 use std::sync::Mutex;
 
 use crate::desired::{Desired, DesiredController};
 use crate::error::SimError;
+use crate::grid::Grid;
 use crate::integrate::advance;
 use crate::metrics::{observe_item, Accumulator, Metrics, PairObservation, Scan};
-use crate::neighbours::Grid;
-use crate::policy::{fly_desired, Avoidance, Command, Deconflict, Scratch, Sensing};
+use crate::policy::{command_with_gammas, Avoidance, Command, Deconflict, Scratch};
 
 /// One simulated vehicle.
 #[derive(Debug)]
@@ -53,6 +54,9 @@ pub struct Settings {
 pub struct VehicleStep {
     /// The command it flies over the step.
     pub command: Command,
+    /// γ± and conflict of the cone law: the policy's own, or the paper's law's evaluated
+    /// beside a policy without cones (diagnostics for every policy).
+    pub gammas: Gammas,
     /// Distance to the nearest sensed vehicle (∞ if none).
     pub nearest: f64,
     /// Index of that vehicle (`u32::MAX` if none).
@@ -86,13 +90,11 @@ pub struct World {
     /// Buffers for the work items running at once (one per thread, not per item), taken
     /// and returned by each item.
     workers: Mutex<Vec<Worker>>,
-    /// Each vehicle's unit heading vector e(ψ) at the current step, computed before the
+    /// Each vehicle as the others sense it at the current step, computed before the
     /// neighbour pass: one `sin_cos` per vehicle, not one per pair, and none in the control
-    /// call. Velocities are e(ψ)·v, as `VehicleState::velocity` computes them.
-    directions: Vec<Vec2>,
-    /// All-to-all sensing with equal radii: one neighbour list for everyone, each vehicle
-    /// skipping its own entry.
-    shared: Vec<Neighbour>,
+    /// call. With all-to-all sensing and equal radii, this is the one list everyone senses,
+    /// each vehicle skipping its own entry; otherwise pairs copy entries with their d_sep.
+    sensed: Vec<Sensed>,
     /// The separation of every pair, when all radii are equal.
     pair_d_sep: Option<f64>,
     /// Colliding-pair runs of this step: (first vehicle, worker, start, end).
@@ -177,7 +179,7 @@ pub(crate) fn for_each_chunk<T: Send>(items: &mut [T], f: impl Fn(usize, &mut [T
 struct Worker {
     scratch: Scratch,
     ids: Vec<u32>,
-    sensed: Vec<Neighbour>,
+    sensed: Vec<Sensed>,
     /// Colliding pairs (i, j > i) found by this worker's items this step, each item's run
     /// sorted (vehicles in order, neighbours by index).
     pairs: Vec<(u32, u32)>,
@@ -188,8 +190,7 @@ struct Worker {
 impl Worker {
     fn new(params: Params) -> Result<Self, SimError> {
         Ok(Worker {
-            scratch: Scratch::new(params)
-                .map_err(|e| SimError::invalid("params", e.to_string()))?,
+            scratch: Scratch::new(params).map_err(|e| SimError::law("params", e))?,
             ids: Vec::new(),
             sensed: Vec::new(),
             pairs: Vec::new(),
@@ -201,9 +202,10 @@ impl Worker {
 /// The read-only snapshot every vehicle decides from.
 struct StepContext<'a> {
     states: &'a [VehicleState],
-    directions: &'a [Vec2],
-    /// The shared all-to-all list, if there is one (empty otherwise).
-    shared: &'a [Neighbour],
+    /// Every vehicle as sensed (`World::sensed`).
+    sensed: &'a [Sensed],
+    /// `sensed` is the list everyone senses (all-to-all, equal radii).
+    shared: bool,
     vehicles: &'a [Vehicle],
     grid: &'a Grid,
     policy: &'a dyn Avoidance,
@@ -240,19 +242,15 @@ impl StepContext<'_> {
         let states = self.states;
         let own = &states[i];
         let vehicle = &self.vehicles[i];
-        let own_direction = self.directions[i];
-        let mut pairs = PairScan::new(i, own, own_direction * own.speed);
-        let sensing = if !self.shared.is_empty() {
-            for (j, n) in self.shared.iter().enumerate() {
+        let own_entry = &self.sensed[i];
+        let mut pairs = PairScan::new(i, own, own_entry.velocity());
+        let sensing = if self.shared {
+            for (j, n) in self.sensed.iter().enumerate() {
                 if j != i {
                     pairs.observe(j as u32, n, &mut w.pairs);
                 }
             }
-            Sensing {
-                neighbours: self.shared,
-                skip: Some(i),
-                own_direction,
-            }
+            Sensing::shared(self.sensed, i)
         } else {
             let ids = &mut w.ids;
             ids.clear();
@@ -287,22 +285,14 @@ impl StepContext<'_> {
             // The neighbour list and this instant's pair observations, in one pass.
             w.sensed.clear();
             for &j in ids.iter() {
-                let n = neighbour(
-                    &states[j as usize],
-                    self.directions[j as usize],
-                    match self.pair_d_sep {
-                        Some(d) => d,
-                        None => vehicle.radius + self.vehicles[j as usize].radius,
-                    },
-                );
+                let n = self.sensed[j as usize].with_d_sep(match self.pair_d_sep {
+                    Some(d) => d,
+                    None => vehicle.radius + self.vehicles[j as usize].radius,
+                });
                 pairs.observe(j, &n, &mut w.pairs);
                 w.sensed.push(n);
             }
-            Sensing {
-                neighbours: &w.sensed,
-                skip: None,
-                own_direction,
-            }
+            Sensing::list(&w.sensed).with_own(own_entry)
         };
         let mut step = pairs.finish();
         let t = self.at.t;
@@ -313,26 +303,19 @@ impl StepContext<'_> {
                 format!("desired controller returned u_desired = {u_desired} at t = {t}"),
             ));
         }
-        step.command = self
-            .policy
-            .command_sensing(&mut w.scratch, own, u_desired, sensing, self.at.dt)
-            .map_err(|e| SimError::invalid(format!("vehicle {}", vehicle.id), e.to_string()))?;
+        (step.command, step.gammas) = command_with_gammas(
+            self.policy,
+            &mut w.scratch,
+            own,
+            u_desired,
+            sensing,
+            self.at.dt,
+        )
+        .map_err(|e| SimError::law(format!("vehicle {}", vehicle.id), e))?;
         if !vehicle.cooperative {
-            fly_desired(&mut step.command, self.params.u_max, u_desired);
+            step.command.fly_desired(self.params.u_max, u_desired);
         }
         Ok(step)
-    }
-}
-
-/// What vehicle `j` looks like to the others this step.
-#[inline]
-fn neighbour(s: &VehicleState, direction: Vec2, d_sep: f64) -> Neighbour {
-    Neighbour {
-        position: s.position,
-        velocity: direction * s.speed,
-        speed: s.speed,
-        heading: s.heading,
-        d_sep,
     }
 }
 
@@ -357,6 +340,7 @@ impl PairScan {
             nearest_sq: f64::INFINITY,
             step: VehicleStep {
                 command: Command::default(),
+                gammas: Gammas::CLEAR,
                 nearest: f64::INFINITY,
                 nearest_index: u32::MAX,
                 conflicted: false,
@@ -372,27 +356,31 @@ impl PairScan {
     }
 
     #[inline]
-    fn observe(&mut self, j: u32, n: &Neighbour, pairs: &mut Vec<(u32, u32)>) {
+    fn observe(&mut self, j: u32, n: &Sensed, pairs: &mut Vec<(u32, u32)>) {
         let step = &mut self.step;
         step.sensed += 1;
-        let r = n.position - self.position;
+        let r = n.position() - self.position;
+        let d_sep = n.d_sep();
         let d_sq = r.length_squared();
         if d_sq < self.nearest_sq {
             self.nearest_sq = d_sq;
             step.nearest_index = j;
         }
-        if d_sq < n.d_sep * n.d_sep {
+        if d_sq < d_sep * d_sep {
             if j as usize > self.i {
                 step.collisions_above += 1;
                 pairs.push((self.i as u32, j));
             }
         } else if !step.conflicted {
-            let v = self.velocity - n.velocity;
+            let v = self.velocity - n.velocity();
             let floor = RELATIVE_SPEED_FLOOR
                 * RELATIVE_SPEED_FLOOR
-                * (self.speed_sq + n.velocity.length_squared());
-            step.conflicted =
-                v.length_squared() > floor && deconflict::conflict_relative(r, v, n.d_sep);
+                * (self.speed_sq + n.velocity().length_squared());
+            let pair = Relative {
+                position: r,
+                velocity: v,
+            };
+            step.conflicted = v.length_squared() > floor && pair.is_conflict(d_sep);
         }
     }
 }
@@ -412,7 +400,7 @@ impl World {
         settings
             .params
             .validate()
-            .map_err(|e| SimError::invalid("params", e.to_string()))?;
+            .map_err(|e| SimError::law("params", e))?;
         if !(settings.dt.is_finite() && settings.dt > 0.0) {
             return Err(SimError::invalid(
                 "dt",
@@ -444,7 +432,7 @@ impl World {
         for v in &vehicles {
             v.start
                 .validate()
-                .map_err(|e| SimError::invalid(format!("vehicle {}", v.id), e.to_string()))?;
+                .map_err(|e| SimError::law(format!("vehicle {}", v.id), e))?;
             if !(v.radius.is_finite() && v.radius > 0.0) {
                 return Err(SimError::invalid(
                     format!("vehicle {}", v.id),
@@ -499,8 +487,7 @@ impl World {
             metrics: Metrics::new(&vehicles),
             warnings: Vec::new(),
             workers: Mutex::new(Vec::new()),
-            directions: Vec::new(),
-            shared: Vec::new(),
+            sensed: Vec::new(),
             pair_d_sep,
             segments: Vec::new(),
             keep_order: false,
@@ -618,14 +605,17 @@ impl World {
         let t = self.time();
         let dt = self.settings.dt;
         let params = self.settings.params;
-        // Heading vectors in vehicle order (sequential memory, parallel), one sin_cos per
-        // vehicle rather than one per pair; meanwhile, the grid rebuild on another thread.
-        self.directions.resize(n, Vec2::ZERO);
-        let (states, directions, grid) = (&self.states, &mut self.directions, &mut self.grid);
+        // Every vehicle as sensed, in vehicle order (sequential memory, parallel): one
+        // sin_cos per vehicle rather than one per pair; meanwhile, the grid rebuild on
+        // another thread. With equal radii every pair's d_sep is set here (the shared list).
+        let placeholder = Sensed::new(&VehicleState::at(0.0, 0.0), 1.0);
+        self.sensed.resize(n, placeholder);
+        let (states, sensed, grid) = (&self.states, &mut self.sensed, &mut self.grid);
         let range = self.settings.sensing_range;
-        let direction = |first: usize, out: &mut [Vec2]| {
+        let d_sep = self.pair_d_sep.unwrap_or(params.d_sep);
+        let direction = |first: usize, out: &mut [Sensed]| {
             for (e, s) in out.iter_mut().zip(&states[first..]) {
-                *e = Vec2::from_angle(s.heading);
+                *e = Sensed::new(s, d_sep);
             }
         };
         let rebuild_grid = |grid: &mut Grid| {
@@ -635,22 +625,9 @@ impl World {
         };
         if n <= CHUNK {
             rebuild_grid(grid);
-            direction(0, directions);
+            direction(0, sensed);
         } else {
-            rayon::join(
-                || rebuild_grid(grid),
-                || for_each_chunk(directions, direction),
-            );
-        }
-        self.shared.clear();
-        if let (None, Some(d_sep)) = (self.settings.sensing_range, self.pair_d_sep) {
-            let (states, directions) = (&self.states, &self.directions);
-            self.shared.extend(
-                states
-                    .iter()
-                    .zip(directions)
-                    .map(|(s, &e)| neighbour(s, e, d_sep)),
-            );
+            rayon::join(|| rebuild_grid(grid), || for_each_chunk(sensed, direction));
         }
         let at = PairObservation {
             t,
@@ -659,8 +636,8 @@ impl World {
         };
         let ctx = StepContext {
             states: &self.states,
-            directions: &self.directions,
-            shared: &self.shared,
+            sensed: &self.sensed,
+            shared: self.settings.sensing_range.is_none() && self.pair_d_sep.is_some(),
             vehicles: &self.vehicles,
             grid: &self.grid,
             policy: &*self.policy,

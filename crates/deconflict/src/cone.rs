@@ -31,8 +31,8 @@
 
 use core::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use crate::conflict::conflict_relative;
 use crate::geometry::{wrap_to_pi, wrap_to_tau, HeadingArc, Vec2};
+use crate::pair::Relative;
 use crate::state::VehicleState;
 
 /// Most arcs one pair's cone is split into. Two is the geometric maximum; the spare room
@@ -123,7 +123,11 @@ pub fn heading_cone(own: &VehicleState, other: &VehicleState, d_sep: f64) -> Con
         if inside {
             r.dot(w) > 0.0
         } else {
-            conflict_relative(r, w, d_sep)
+            Relative {
+                position: r,
+                velocity: w,
+            }
+            .is_conflict(d_sep)
         }
     };
 

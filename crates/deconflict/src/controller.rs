@@ -6,15 +6,15 @@
 //! Decentralized by construction: the call sees only the own state, the own u_d and the
 //! states it senses; it keeps no state between calls except reusable buffers.
 
-use crate::cone::heading_cone;
 use crate::error::{check, Error};
-use crate::fast::{fast_gammas, push_cone, tagged, unite, Cones, FastArc, Neighbour};
 use crate::geometry::Vec2;
-use crate::law::{control_function_piece, Piece};
-use crate::live::{exits_left, live_cone, pair_sense_left, widened, Exit, Live};
+use crate::law::{control_function, Piece};
+use crate::live::{cone as live_cone, exits_left, pair_sense_left, widened, Exit, Live};
 use crate::params::Params;
+use crate::pseudo_angle::{pseudo_angle_gammas, push_cone, tagged, unite, Cones, PseudoArc};
+use crate::sensing::{Sensed, Sensing};
 use crate::state::VehicleState;
-use crate::union::{conflict_gammas, united_gammas, Gammas, Situation, TaggedArc, UnitedArc};
+use crate::union::{exit_gammas, gammas_of_arcs, Gammas, Situation, TaggedArc, UnitedArc};
 use core::f64::consts::TAU;
 
 /// The turn rate to fly and why.
@@ -36,16 +36,6 @@ pub struct Decision {
 }
 
 impl Decision {
-    /// γ⁺ of eq. (25) as implemented (see [`united_gammas`](crate::united_gammas)).
-    pub fn gamma_plus(&self) -> f64 {
-        self.gammas.gamma_plus
-    }
-
-    /// γ⁻ of eq. (25) as implemented.
-    pub fn gamma_minus(&self) -> f64 {
-        self.gammas.gamma_minus
-    }
-
     /// `true` when the own heading is inside a united cone.
     pub fn in_conflict(&self) -> bool {
         self.gammas.in_conflict()
@@ -55,16 +45,6 @@ impl Decision {
     pub fn follows_desired(&self) -> bool {
         self.piece == Piece::Desired
     }
-}
-
-/// A sensed vehicle with the separation to keep from it (e.g. the sum of two radii).
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct Sensed {
-    /// Its state as sensed.
-    pub state: VehicleState,
-    /// d_sep for this pair, > 0.
-    pub d_sep: f64,
 }
 
 /// The avoidance controller of one vehicle: parameters plus reusable buffers.
@@ -77,7 +57,7 @@ pub struct Controller {
     params: Params,
     own_heading: f64,
     cones: Cones,
-    united: Vec<FastArc>,
+    united: Vec<PseudoArc>,
     keys: Vec<u128>,
     outside: Vec<u32>,
     /// Cones of the last call under `params.live` (empty for the paper's law).
@@ -115,155 +95,54 @@ impl Controller {
         &self.params
     }
 
-    /// One control step against `sensed` vehicles that all use `params.d_sep`.
+    /// One control step: the turn rate u for `own`, given its desired turn rate u_d
+    /// (saturated here by eq. (28) or (42)) and what it senses — a slice of [`Sensed`]
+    /// vehicles or a [`Sensing`] view (a shared list with the own entry skipped). Indices in
+    /// the diagnostics are positions in that list.
     ///
-    /// Errors name the field (and the sensed vehicle's index) of any non-finite value or
-    /// negative speed; nothing is computed from bad data.
-    ///
-    /// # Runtime
-    /// O(k) in the number k of sensed vehicles in the common case, O(k log k) at worst.
-    pub fn decide(
-        &mut self,
-        own: &VehicleState,
-        u_desired: f64,
-        sensed: &[VehicleState],
-    ) -> Result<Decision, Error> {
-        let d_sep = self.params.d_sep;
-        self.decide_with(
-            own,
-            u_desired,
-            sensed.iter().map(|s| Sensed { state: *s, d_sep }),
-        )
-    }
-
-    /// One control step with a separation per sensed vehicle. Indices in the diagnostics are
-    /// positions in `sensed`.
-    pub fn decide_with<I>(
-        &mut self,
-        own: &VehicleState,
-        u_desired: f64,
-        sensed: I,
-    ) -> Result<Decision, Error>
-    where
-        I: IntoIterator<Item = Sensed>,
-    {
-        self.begin(own)?;
-        if !self.params.live.is_paper() {
-            let mut separation_violations = 0;
-            for (index, s) in sensed.into_iter().enumerate() {
-                s.state.validate().map_err(|e| e.for_neighbour(index))?;
-                check("d_sep", s.d_sep, |d| d > 0.0, "d_sep > 0")
-                    .map_err(|e| e.for_neighbour(index))?;
-                separation_violations += self.push_live(own, s, index);
-            }
-            return self.finish_live(own, u_desired, separation_violations);
-        }
-        let own_dir = Vec2::from_angle(own.heading);
-        let mut separation_violations = 0;
-        for (index, s) in sensed.into_iter().enumerate() {
-            s.state.validate().map_err(|e| e.for_neighbour(index))?;
-            let n = Neighbour::from_state(&s.state, s.d_sep);
-            separation_violations += self.add(own, own_dir, &n, index)?;
-        }
-        self.finish(u_desired, separation_violations)
-    }
-
-    /// The hot path: one control step against neighbours whose velocities are precomputed
-    /// (a simulator computes each vehicle's `sin_cos` once per step). Same result as
-    /// [`Controller::decide_with`] on the same vehicles.
+    /// Errors name the field (and the sensed vehicle's index) of any non-finite value,
+    /// negative speed or d_sep ≤ 0; nothing is computed from bad data.
     ///
     /// # Runtime
-    /// O(k) for k neighbours in the common case, O(k log k) at worst (see the union's
+    /// O(k) for k sensed vehicles in the common case, O(k log k) at worst (see the union's
     /// fallback); no trigonometry per pair when speeds are equal and no pair is inside
     /// d_sep, two or three `atan2` per call.
-    pub fn decide_neighbours(
+    pub fn decide<'a>(
         &mut self,
         own: &VehicleState,
         u_desired: f64,
-        neighbours: &[Neighbour],
+        sensing: impl Into<Sensing<'a>>,
     ) -> Result<Decision, Error> {
-        let own_direction = Vec2::from_angle(own.heading);
-        self.decide_prepared(own, own_direction, u_desired, neighbours, None)
-    }
-
-    /// One control step against a shared list of vehicles that includes the own one, at
-    /// `own_index`, which is skipped: all-to-all sensing from one list per step (a
-    /// broadcast), instead of a copy of it per vehicle. The same decision as
-    /// [`Controller::decide_neighbours`] on the list without the own entry; indices in the
-    /// diagnostics are positions in `all`. An `own_index` past the end skips nothing.
-    ///
-    /// # Runtime
-    /// As [`Controller::decide_neighbours`], with k = `all.len() − 1`.
-    pub fn decide_neighbours_except(
-        &mut self,
-        own: &VehicleState,
-        u_desired: f64,
-        all: &[Neighbour],
-        own_index: usize,
-    ) -> Result<Decision, Error> {
-        let own_direction = Vec2::from_angle(own.heading);
-        self.decide_prepared(own, own_direction, u_desired, all, Some(own_index))
-    }
-
-    /// The lowest-level call, for simulators that already hold each vehicle's unit heading
-    /// vector: `own_direction` must be e(ψ_i) = `Vec2::from_angle(own.heading)` (the call
-    /// then saves its one `sin_cos`); `skip` is the own entry's index in a shared list, as
-    /// in [`Controller::decide_neighbours_except`], or `None`. With those, the same bits as
-    /// [`Controller::decide_neighbours`] / [`Controller::decide_neighbours_except`].
-    ///
-    /// A direction that is not finite is an error (field `own_direction`); one that is
-    /// finite but not e(ψ_i) gives the decision for a vehicle heading that way.
-    pub fn decide_prepared(
-        &mut self,
-        own: &VehicleState,
-        own_direction: Vec2,
-        u_desired: f64,
-        neighbours: &[Neighbour],
-        skip: Option<usize>,
-    ) -> Result<Decision, Error> {
+        let sensing = sensing.into();
         self.begin(own)?;
-        check("own_direction.x", own_direction.x, |_| true, "finite")?;
-        check("own_direction.y", own_direction.y, |_| true, "finite")?;
-        let (before, after) = match skip {
-            Some(i) if i < neighbours.len() => (&neighbours[..i], &neighbours[i + 1..]),
-            _ => (neighbours, &[][..]),
-        };
         if !self.params.live.is_paper() {
             let mut violations = 0;
-            let indexed = before.iter().enumerate().chain(
-                after
-                    .iter()
-                    .enumerate()
-                    .map(|(k, n)| (k + before.len() + 1, n)),
-            );
-            for (index, n) in indexed {
-                check_neighbour(n).map_err(|e| e.for_neighbour(index))?;
-                let sensed = Sensed {
-                    state: n.state(),
-                    d_sep: n.d_sep,
-                };
-                violations += self.push_live(own, sensed, index);
+            for (index, s) in sensing.others() {
+                check_sensed(s).map_err(|e| e.for_neighbour(index))?;
+                violations += self.push_live(own, *s, index);
             }
             return self.finish_live(own, u_desired, violations);
         }
-        self.reserve(neighbours.len());
+        let own_direction = sensing.own_direction(own);
+        let (before, after, after_index) = sensing.runs();
+        self.reserve(sensing.vehicles().len());
         let violations = self.push_all(own, own_direction, before, 0)?
-            + self.push_all(own, own_direction, after, before.len() + 1)?;
+            + self.push_all(own, own_direction, after, after_index)?;
         self.finish(u_desired, violations)
     }
 
-    /// Pushes the cones of `neighbours`, the first of which has index `first_index` in the
+    /// Pushes the cones of `sensed`, the first of which has index `first_index` in the
     /// caller's list; returns how many are closer than their d_sep.
     #[inline]
     fn push_all(
         &mut self,
         own: &VehicleState,
         own_dir: Vec2,
-        neighbours: &[Neighbour],
+        sensed: &[Sensed],
         first_index: usize,
     ) -> Result<usize, Error> {
         let mut separation_violations = 0;
-        for (k, n) in neighbours.iter().enumerate() {
+        for (k, n) in sensed.iter().enumerate() {
             let index = first_index + k;
             // One cheap test for the common case (a NaN or ∞ anywhere makes the sum NaN);
             // the named error only on the slow path.
@@ -273,7 +152,7 @@ impl Controller {
                 + n.d_sep;
             let plausible = (sum * 0.0 == 0.0) & (n.speed >= 0.0) & (n.d_sep > 0.0);
             if !plausible {
-                check_neighbour(n).map_err(|e| e.for_neighbour(index))?;
+                check_sensed(n).map_err(|e| e.for_neighbour(index))?;
             }
             separation_violations +=
                 usize::from(push_cone(own, own_dir, n, index, &mut self.cones));
@@ -306,7 +185,7 @@ impl Controller {
     /// Records one sensed vehicle for the live law; 1 if it is inside d_sep.
     fn push_live(&mut self, own: &VehicleState, sensed: Sensed, index: usize) -> usize {
         self.live_sensed.push((sensed, index));
-        let r = sensed.state.position - own.position;
+        let r = sensed.position - own.position;
         usize::from(r.length_squared() < sensed.d_sep * sensed.d_sep)
     }
 
@@ -318,7 +197,7 @@ impl Controller {
             let arcs = &mut self.live_arcs;
             live_cone(
                 own,
-                &sensed.state,
+                &sensed.state(),
                 sensed.d_sep,
                 self.params.u_max,
                 live,
@@ -330,7 +209,7 @@ impl Controller {
                 },
             );
         }
-        let truth = united_gammas(own.heading, &self.live_arcs, &mut self.live_united);
+        let truth = gammas_of_arcs(own.heading, &self.live_arcs, &mut self.live_united);
         // The exit of a true conflict: by the union's exits, or by the most urgent pair.
         let sensed = &self.live_sensed;
         let exit_left = |united: &[UnitedArc]| {
@@ -340,7 +219,7 @@ impl Controller {
             };
             pair.unwrap_or_else(|| exits_left(united, live.exit))
         };
-        let true_conflict = |united: &[UnitedArc]| conflict_gammas(united, exit_left(united));
+        let true_conflict = |united: &[UnitedArc]| exit_gammas(united, exit_left(united));
         if live.widening == 0.0 || truth.situation == Situation::Surrounded {
             return match truth.situation {
                 Situation::Conflict { .. } => true_conflict(&self.live_united),
@@ -353,7 +232,7 @@ impl Controller {
                 arc: widened(t.arc, live.widening),
                 neighbour: t.neighbour,
             }));
-        let wide = united_gammas(own.heading, &self.live_widened, &mut self.live_united_wide);
+        let wide = gammas_of_arcs(own.heading, &self.live_widened, &mut self.live_united_wide);
         match (truth.situation, wide.situation) {
             (_, Situation::Clear | Situation::Free) => wide,
             (Situation::Conflict { .. }, Situation::Conflict { .. }) => {
@@ -368,8 +247,8 @@ impl Controller {
                 let cone_right = truth.gamma_plus < TAU - last.start;
                 let cone_left = truth.gamma_minus < last.end - TAU;
                 match (cone_right, cone_left) {
-                    (true, false) => conflict_gammas(wide_united, true),
-                    (false, true) => conflict_gammas(wide_united, false),
+                    (true, false) => exit_gammas(wide_united, true),
+                    (false, true) => exit_gammas(wide_united, false),
                     // Pinned between true cones: the paper's F on them (Theorem 1's case).
                     _ => truth,
                 }
@@ -428,7 +307,7 @@ impl Controller {
         desired_limited: bool,
         separation_violations: usize,
     ) -> Decision {
-        let (u, piece) = control_function_piece(
+        let (u, piece) = control_function(
             gammas.gamma_plus,
             gammas.gamma_minus,
             u_desired,
@@ -444,27 +323,9 @@ impl Controller {
         }
     }
 
-    #[inline]
-    fn add(
-        &mut self,
-        own: &VehicleState,
-        own_dir: Vec2,
-        n: &Neighbour,
-        index: usize,
-    ) -> Result<usize, Error> {
-        check("d_sep", n.d_sep, |d| d > 0.0, "d_sep > 0").map_err(|e| e.for_neighbour(index))?;
-        Ok(usize::from(push_cone(
-            own,
-            own_dir,
-            n,
-            index,
-            &mut self.cones,
-        )))
-    }
-
     fn finish(&mut self, u_desired: f64, separation_violations: usize) -> Result<Decision, Error> {
         let (u_desired_sat, desired_limited) = self.params.saturate_desired(u_desired)?;
-        let gammas = fast_gammas(
+        let gammas = pseudo_angle_gammas(
             &self.cones,
             &mut self.keys,
             &mut self.united,
@@ -492,11 +353,11 @@ impl Controller {
     /// increasing start (the arc containing the own heading, if any, last).
     ///
     /// Computed on demand: a conflict-free call finds γ± without uniting (see
-    /// `fast_gammas`), so the union is a diagnostic that costs only when asked for.
+    /// `pseudo_angle_gammas`), so the union is a diagnostic that costs only when asked for.
     pub fn united(&self) -> Vec<UnitedArc> {
         if !self.params.live.is_paper() {
             let mut united = Vec::new();
-            united_gammas(self.own_heading, &self.live_arcs, &mut united);
+            gammas_of_arcs(self.own_heading, &self.live_arcs, &mut united);
             return united;
         }
         let (mut keys, mut arcs) = (Vec::new(), Vec::new());
@@ -505,27 +366,10 @@ impl Controller {
     }
 }
 
-fn check_neighbour(n: &Neighbour) -> Result<(), Error> {
-    check("x", n.position.x, |_| true, "finite")?;
-    check("y", n.position.y, |_| true, "finite")?;
-    check("heading", n.heading, |_| true, "finite")?;
-    check("speed", n.speed, |v| v >= 0.0, "speed >= 0")?;
-    check("velocity.x", n.velocity.x, |_| true, "finite")?;
-    check("velocity.y", n.velocity.y, |_| true, "finite")?;
+/// The named error for a sensed vehicle's first bad field (its velocity is derived from
+/// heading and speed, so it is finite when they are).
+fn check_sensed(n: &Sensed) -> Result<(), Error> {
+    n.state().validate()?;
     check("d_sep", n.d_sep, |d| d > 0.0, "d_sep > 0")?;
     Ok(())
-}
-
-/// Convenience for one-off use: γ± of `own` against `sensed` (allocates; prefer a
-/// [`Controller`] in loops).
-pub fn gammas_of(own: &VehicleState, sensed: &[Sensed]) -> Gammas {
-    let mut cones = Vec::new();
-    for (index, s) in sensed.iter().enumerate() {
-        let cone = heading_cone(own, &s.state, s.d_sep);
-        cones.extend(cone.arcs().iter().map(|&arc| TaggedArc {
-            arc,
-            neighbour: index,
-        }));
-    }
-    united_gammas(own.heading, &cones, &mut Vec::new())
 }

@@ -145,7 +145,7 @@ pub fn wrap_to_pi(angle: f64) -> f64 {
 ///
 /// `lo` is in [0, 2π); `width` is in (0, 2π]. So `hi()` may exceed 2π — the arc then
 /// passes through heading 0. A width of exactly 2π is the whole circle except `lo` itself,
-/// which only happens in the degenerate cases documented on [`heading_cone`](crate::heading_cone).
+/// which only happens in the degenerate cases documented on [`heading_cone`](crate::reference::heading_cone).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HeadingArc {

@@ -40,19 +40,15 @@ pub enum Piece {
     Corner,
 }
 
-/// Evaluates F(γ⁺, γ⁻), eq. (27), for an already saturated u_d (eq. (28) or (42)).
+/// Evaluates F(γ⁺, γ⁻), eq. (27), for an already saturated u_d (eq. (28) or (42)), and
+/// names the [`Piece`] that fired.
 ///
 /// Defined and finite for every finite input. On the domain (29) the result is in
 /// [−u_max, u_max] by construction; off the domain (γ⁺ + γ⁻ < 0, which the γ computation of
 /// this crate never produces) the corner plane is extended and the result limited to
 /// [−u_max, u_max]. The final limit also absorbs one-ulp rounding of the blends.
 #[doc(alias = "F")]
-pub fn control_function(gamma_plus: f64, gamma_minus: f64, u_desired: f64, params: &Params) -> f64 {
-    control_function_piece(gamma_plus, gamma_minus, u_desired, params).0
-}
-
-/// [`control_function`] and the [`Piece`] that fired.
-pub fn control_function_piece(
+pub fn control_function(
     gamma_plus: f64,
     gamma_minus: f64,
     u_desired: f64,

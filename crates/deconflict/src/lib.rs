@@ -14,12 +14,14 @@
 //! ```
 //!
 //! ```
-//! use deconflict::{Controller, Params, Situation, VehicleState};
+//! use deconflict::{Controller, Params, Sensed, Situation, VehicleState};
+//! use std::f64::consts::PI;
 //!
 //! // Two vehicles head-on, 10 units apart, with the paper's parameters.
-//! let mut controller = Controller::new(Params::default())?;
-//! let own = VehicleState::new(0.0, 0.0, 0.0, 1.0)?;
-//! let other = VehicleState::new(10.0, 0.0, std::f64::consts::PI, 1.0)?;
+//! let params = Params::default();
+//! let mut controller = Controller::new(params)?;
+//! let own = VehicleState::at(0.0, 0.0);
+//! let other = Sensed::new(&VehicleState::at(10.0, 0.0).with_heading(PI), params.d_sep);
 //! let decision = controller.decide(&own, 0.0, &[other])?;
 //! assert!(decision.in_conflict());
 //! // A symmetric conflict is left by turning left at full rate.
@@ -28,16 +30,21 @@
 //! # Ok::<(), deconflict::Error>(())
 //! ```
 //!
+//! What a vehicle senses is a slice of [`Sensed`] vehicles (each with its own d_sep), or a
+//! [`Sensing`] view of one list shared by all vehicles with the own entry skipped.
+//!
 //! **`deconflict-live`**, an extension that gets dense traffic home (finite look-ahead,
 //! a rotation sense shared by all vehicles, a margin; `docs/beyond-the-paper.md`), is one
 //! call away and off by default — [`Params::default`] is the paper's law, bit for bit:
 //!
 //! ```
-//! use deconflict::{Controller, Params, Situation, Turn, VehicleState};
+//! use deconflict::{Controller, Params, Sensed, Situation, Turn, VehicleState};
+//! use std::f64::consts::PI;
 //!
-//! let mut controller = Controller::new(Params::default().deconflict_live())?;
-//! let own = VehicleState::new(0.0, 0.0, 0.0, 1.0)?;
-//! let other = VehicleState::new(5.0, 0.0, std::f64::consts::PI, 1.0)?;
+//! let params = Params::default().deconflict_live();
+//! let mut controller = Controller::new(params)?;
+//! let own = VehicleState::at(0.0, 0.0);
+//! let other = Sensed::new(&VehicleState::at(5.0, 0.0).with_heading(PI), params.d_sep);
 //! let decision = controller.decide(&own, 0.0, &[other])?;
 //! // Head-on within the horizon τ = 2π/u_max: everyone leaves by the right.
 //! assert_eq!(decision.gammas.situation, Situation::Conflict { exit: Turn::Right });
@@ -45,8 +52,14 @@
 //! # Ok::<(), deconflict::Error>(())
 //! ```
 //!
+//! The modules hold what a newcomer does not need first: [`reference`](mod@reference) (the radian
+//! implementation the controller is tested against), [`pair`] (Definitions 1–2 and closest
+//! approach), [`live`] (the extension's cone), [`bounds`] (Theorem 2's separation) and
+//! [`angle`].
+//!
 //! Beyond the paper: any speeds v_i, v_j ≥ 0 (v_j = 0 is a static obstacle), a separation per
-//! pair ([`Controller::decide_with`]), and defined behaviour inside d_sep (see [`heading_cone`]).
+//! pair ([`Sensed::new`]), and defined behaviour inside d_sep (see
+//! [`reference::heading_cone`]).
 //! Where the printed paper is loose or wrong the code says so next to the equation number;
 //! `docs/paper-map.md` maps every equation to its item.
 #![forbid(unsafe_code)]
@@ -54,31 +67,44 @@
 
 mod bound;
 mod cone;
-mod conflict;
 mod controller;
 mod error;
-mod fast;
 mod geometry;
 mod law;
-mod live;
+pub mod live;
+pub mod pair;
 mod params;
+mod pseudo_angle;
+mod sensing;
 mod state;
 mod union;
 
-pub use bound::{live_min_separation, theorem2_min_separation};
-pub use cone::{heading_cone, Cone};
-pub use conflict::{
-    closest_approach, closest_approach_relative, cone_angles, conflict_relative, is_collision,
-    is_conflict, relative, ClosestApproach, ConeAngles,
-};
-pub use controller::{gammas_of, Controller, Decision, Sensed};
+pub use controller::{Controller, Decision};
 pub use error::{Error, ErrorKind};
-pub use fast::Neighbour;
-pub use geometry::{wrap_to_pi, wrap_to_tau, HeadingArc, Vec2};
-pub use law::{control_function, control_function_piece, Piece};
-pub use live::{conflict_within, live_cone, widened, Exit, Live};
+pub use geometry::{HeadingArc, Vec2};
+pub use law::{control_function, Piece};
+pub use live::{Exit, Live};
 pub use params::{Params, Saturation};
+pub use sensing::{Sensed, Sensing};
 pub use state::VehicleState;
-pub use union::{
-    united_gammas, Gammas, Situation, TaggedArc, Turn, UnitedArc, MERGE_TOLERANCE, TIE_TOLERANCE,
-};
+pub use union::{Gammas, Situation, TaggedArc, Turn, UnitedArc};
+
+/// Angles: wrapping to (−π, π] and [0, 2π), arcs of headings.
+pub mod angle {
+    pub use crate::geometry::{wrap_to_pi, wrap_to_tau, HeadingArc};
+}
+
+/// The radian reference implementation of the cones, their union and γ± (eqs. (21)–(25),
+/// (29)): one `atan2`/`asin` per edge, written as the paper reads. The [`Controller`] runs
+/// a trigonometry-free implementation of the same law; the property tests hold both to
+/// Definition 2 and to each other. For tests, teaching, and callers who want the cones
+/// themselves.
+pub mod reference {
+    pub use crate::cone::{heading_cone, Cone};
+    pub use crate::union::{gammas, gammas_of_arcs, MERGE_TOLERANCE, TIE_TOLERANCE};
+}
+
+/// Guaranteed separations: Theorem 2's bound and the live law's two-vehicle bound.
+pub mod bounds {
+    pub use crate::bound::{live_min_separation, theorem2_min_separation};
+}

@@ -18,9 +18,9 @@
 use core::f64::consts::{PI, TAU};
 
 use crate::cone::heading_cone;
-use crate::controller::Sensed;
 use crate::error::{check, Error};
 use crate::geometry::{wrap_to_tau, HeadingArc, Vec2};
+use crate::sensing::Sensed;
 use crate::state::VehicleState;
 use crate::union::{UnitedArc, TIE_TOLERANCE};
 
@@ -29,7 +29,7 @@ use crate::union::{UnitedArc, TIE_TOLERANCE};
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum Exit {
-    /// The paper's rule: the nearer edge, ties to the left (Sec. IV; see `united_gammas`).
+    /// The paper's rule: the nearer edge, ties to the left (Sec. IV; see `gammas_of_arcs`).
     Nearest,
     /// A rotation sense shared by every vehicle, like the maritime rule that both vessels
     /// alter course to starboard: leave clockwise (turn right) unless the anticlockwise exit
@@ -183,7 +183,7 @@ const MAX_CANDIDATES: usize = 12;
 /// O(1): a pair that cannot come within d_sep in τ whatever the headings
 /// (‖r‖ − d_sep ≥ (v_i + v_j) τ) costs a square root; others up to about a dozen
 /// trigonometric calls.
-pub fn live_cone(
+pub fn cone(
     own: &VehicleState,
     other: &VehicleState,
     d_sep: f64,
@@ -307,7 +307,7 @@ fn arc_of((lo, hi): (f64, f64)) -> HeadingArc {
 }
 
 /// Whether a vehicle inside the last of `united` (the arc that contains the own heading,
-/// offset 2π, as `united_gammas` leaves it) leaves it to the left under `exit`.
+/// offset 2π, as `gammas_of_arcs` leaves it) leaves it to the left under `exit`.
 pub(crate) fn exits_left(united: &[UnitedArc], exit: Exit) -> bool {
     let last = united[united.len() - 1];
     let exit_left = last.end - TAU;
@@ -348,8 +348,8 @@ pub(crate) fn pair_sense_left(
     let own_velocity = own.velocity();
     let mut best: Option<(f64, Vec2, Vec2)> = None;
     for (other, _) in sensed {
-        let r = other.state.position - own.position;
-        let v = own_velocity - other.state.velocity();
+        let r = other.position - own.position;
+        let v = own_velocity - other.velocity;
         if let Some(t) = entry_time(r, v, other.d_sep) {
             if best.is_none_or(|(b, _, _)| t < b) {
                 best = Some((t, r, v));

@@ -22,18 +22,24 @@ pub struct VehicleState {
 }
 
 impl VehicleState {
-    /// Validating constructor: every value finite, `speed ≥ 0`.
-    pub fn new(x: f64, y: f64, heading: f64, speed: f64) -> Result<Self, Error> {
-        let state = VehicleState {
+    /// A vehicle at (x, y) heading along +x (ψ = 0) at the paper's speed v = 1; set the rest
+    /// with [`VehicleState::with_heading`] and [`VehicleState::with_speed`]:
+    ///
+    /// ```
+    /// # use deconflict::VehicleState;
+    /// let state = VehicleState::at(10.0, 0.0).with_heading(std::f64::consts::PI).with_speed(0.5);
+    /// assert!(state.validate().is_ok());
+    /// ```
+    /// Values are checked by [`VehicleState::validate`], which every controller call runs.
+    pub const fn at(x: f64, y: f64) -> Self {
+        VehicleState {
             position: Vec2::new(x, y),
-            heading,
-            speed,
-        };
-        state.validate()?;
-        Ok(state)
+            heading: 0.0,
+            speed: 1.0,
+        }
     }
 
-    /// Checks a state built field by field (e.g. deserialized).
+    /// Checks a state: every value finite, `speed ≥ 0`; the error names the field.
     pub fn validate(&self) -> Result<(), Error> {
         check("x", self.position.x, |_| true, "finite")?;
         check("y", self.position.y, |_| true, "finite")?;
@@ -48,9 +54,15 @@ impl VehicleState {
         Vec2::from_angle(self.heading) * self.speed
     }
 
-    /// The same vehicle flying heading `heading` instead.
+    /// The same vehicle flying heading `heading` (rad) instead.
     #[inline]
-    pub fn with_heading(&self, heading: f64) -> Self {
-        VehicleState { heading, ..*self }
+    pub const fn with_heading(self, heading: f64) -> Self {
+        VehicleState { heading, ..self }
+    }
+
+    /// The same vehicle at speed `speed` (≥ 0; 0 is a static obstacle) instead.
+    #[inline]
+    pub const fn with_speed(self, speed: f64) -> Self {
+        VehicleState { speed, ..self }
     }
 }

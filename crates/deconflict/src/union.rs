@@ -28,7 +28,10 @@
 
 use core::f64::consts::{PI, TAU};
 
+use crate::cone::heading_cone;
 use crate::geometry::{wrap_to_tau, HeadingArc};
+use crate::sensing::Sensed;
+use crate::state::VehicleState;
 
 /// Exits whose turning angles differ by at most this (rad) count as a tie and go left.
 /// Far above the ~1e−15 rad rounding of the cone edges, far below any physical turn.
@@ -121,7 +124,24 @@ pub struct Gammas {
     pub minus_source: Option<usize>,
 }
 
+impl Default for Gammas {
+    /// [`Gammas::CLEAR`].
+    fn default() -> Self {
+        Gammas::CLEAR
+    }
+}
+
 impl Gammas {
+    /// No sensed vehicle has a cone: γ± = π (Sec. IV: "any γ which does not exist can be
+    /// replaced by π").
+    pub const CLEAR: Gammas = Gammas {
+        gamma_plus: PI,
+        gamma_minus: PI,
+        situation: Situation::Clear,
+        plus_source: None,
+        minus_source: None,
+    };
+
     /// `true` when the heading is inside a united cone (Conflict or Surrounded).
     pub fn in_conflict(&self) -> bool {
         matches!(
@@ -129,6 +149,22 @@ impl Gammas {
             Situation::Conflict { .. } | Situation::Surrounded
         )
     }
+}
+
+/// The reference γ± of `own` against `sensed`, all in radians: each vehicle's
+/// [`heading_cone`], then [`gammas_of_arcs`]. The same γ± as
+/// [`Controller::decide`](crate::Controller::decide) within the tolerances the property
+/// tests state; allocates, so prefer a [`Controller`](crate::Controller) in loops.
+pub fn gammas(own: &VehicleState, sensed: &[Sensed]) -> Gammas {
+    let mut cones = Vec::new();
+    for (index, s) in sensed.iter().enumerate() {
+        let cone = heading_cone(own, &s.state(), s.d_sep);
+        cones.extend(cone.arcs().iter().map(|&arc| TaggedArc {
+            arc,
+            neighbour: index,
+        }));
+    }
+    gammas_of_arcs(own.heading, &cones, &mut Vec::new())
 }
 
 /// Unites `arcs` around `heading` into `united` (cleared first; no allocation once it has
@@ -140,7 +176,7 @@ impl Gammas {
 /// O(k log k) for k arcs (one sort).
 #[doc(alias = "gamma_plus")]
 #[doc(alias = "gamma_minus")]
-pub fn united_gammas(heading: f64, arcs: &[TaggedArc], united: &mut Vec<UnitedArc>) -> Gammas {
+pub fn gammas_of_arcs(heading: f64, arcs: &[TaggedArc], united: &mut Vec<UnitedArc>) -> Gammas {
     united.clear();
     united.extend(arcs.iter().map(|t| {
         let start = wrap_to_tau(t.arc.lo - heading);
@@ -223,14 +259,14 @@ pub fn united_gammas(heading: f64, arcs: &[TaggedArc], united: &mut Vec<UnitedAr
     // In conflict: `last` contains the heading (offset 2π).
     let exit_left = last.end - TAU;
     let exit_right = TAU - last.start;
-    conflict_gammas(united, exit_left <= exit_right + TIE_TOLERANCE)
+    exit_gammas(united, exit_left <= exit_right + TIE_TOLERANCE)
 }
 
 /// γ± of a heading inside the last of `united` (the arc that contains it, offset 2π, as
-/// [`united_gammas`] leaves it) leaving to the left or to the right: that side's γ is minus
+/// [`gammas_of_arcs`] leaves it) leaving to the left or to the right: that side's γ is minus
 /// the turn to the edge, the other's the turn to the far end of the free gap beyond it (so
 /// γ⁺ + γ⁻ ≥ 0, eq. (29)).
-pub(crate) fn conflict_gammas(united: &[UnitedArc], go_left: bool) -> Gammas {
+pub(crate) fn exit_gammas(united: &[UnitedArc], go_left: bool) -> Gammas {
     let last = united[united.len() - 1];
     let exit_left = last.end - TAU;
     let exit_right = TAU - last.start;

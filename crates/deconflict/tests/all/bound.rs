@@ -2,12 +2,12 @@
 
 use std::f64::consts::PI;
 
-use deconflict::{
-    cone_angles, theorem2_min_separation, Controller, Params, Situation, Turn, VehicleState,
-};
+use deconflict::bounds::theorem2_min_separation;
+use deconflict::pair::Relative;
+use deconflict::{Controller, Params, Situation, Turn, VehicleState};
 use proptest::prelude::*;
 
-use crate::support::config;
+use crate::support::{as_sensed, config};
 
 const SEED_EQ41: u64 = 0x2008_0041;
 
@@ -45,21 +45,21 @@ fn head_on_worst_case_both_turn_left_at_u_max() {
     let p = Params::default();
     let d_min = theorem2_min_separation(1.0, p.u_max, p.d_sep).unwrap();
     for dist in [d_min, 5.0, 20.0] {
-        let a = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
-        let b = VehicleState::new(dist, 0.0, PI, 1.0).unwrap();
+        let a = VehicleState::at(0.0, 0.0);
+        let b = VehicleState::at(dist, 0.0).with_heading(PI);
         let (ab, ba) = (
-            cone_angles(&a, &b, 2.0).unwrap(),
-            cone_angles(&b, &a, 2.0).unwrap(),
+            Relative::between(&a, &b).cone_angles(2.0).unwrap(),
+            Relative::between(&b, &a).cone_angles(2.0).unwrap(),
         );
         assert_eq!(ab.beta, 0.0);
         assert_eq!(ba.beta, 0.0);
         for (own, other) in [(a, b), (b, a)] {
             let d = Controller::new(p)
                 .unwrap()
-                .decide(&own, -1.0, &[other])
+                .decide(&own, -1.0, &as_sensed(&[other], p.d_sep))
                 .unwrap();
             assert_eq!(d.gammas.situation, Situation::Conflict { exit: Turn::Left });
-            assert!(d.gamma_plus() < 0.0);
+            assert!(d.gammas.gamma_plus < 0.0);
             assert_eq!(d.u, p.u_max, "{d:?}");
         }
     }

@@ -1,7 +1,8 @@
 //! `closest_approach` (eqs. (14)–(18), t ≥ 0) against a sampled minimum of ‖r − w t‖, and
 //! Lemma 1 (eqs. (11)–(13)) against Definition 2.
 
-use deconflict::{closest_approach, cone_angles, is_conflict, Vec2, VehicleState};
+use deconflict::pair::Relative;
+use deconflict::{Vec2, VehicleState};
 use proptest::prelude::*;
 
 use crate::support::{config, definition2, pair};
@@ -45,7 +46,9 @@ fn sampled_min(r: (f64, f64), w: (f64, f64)) -> f64 {
 }
 
 fn state(p: (f64, f64), heading: f64, speed: f64) -> VehicleState {
-    VehicleState::new(p.0, p.1, heading, speed).unwrap()
+    VehicleState::at(p.0, p.1)
+        .with_heading(heading)
+        .with_speed(speed)
 }
 
 proptest! {
@@ -67,7 +70,7 @@ proptest! {
         let other = state(b, hb, vb);
         let r = (b.0 - a.0, b.1 - a.1);
         let w = (va * ha.cos() - vb * hb.cos(), va * ha.sin() - vb * hb.sin());
-        let ca = closest_approach(&own, &other);
+        let ca = Relative::between(&own, &other).closest_approach();
         let truth = sampled_min(r, w);
         let scale = r.0.hypot(r.1).max(1e-300);
         prop_assert!(ca.time >= 0.0 && ca.time.is_finite());
@@ -101,8 +104,8 @@ proptest! {
         (own, other, d_sep, _speeds) in pair(1.001..40.0),
     ) {
         let truth = definition2(&own, own.heading, &other, d_sep);
-        prop_assert_eq!(is_conflict(&own, &other, d_sep), truth);
-        match cone_angles(&own, &other, d_sep) {
+        prop_assert_eq!(Relative::between(&own, &other).is_conflict(d_sep), truth);
+        match Relative::between(&own, &other).cone_angles(d_sep) {
             Some(a) => {
                 prop_assert!(a.beta > -std::f64::consts::PI && a.beta <= std::f64::consts::PI);
                 prop_assert!(a.alpha > 0.0 && a.alpha <= std::f64::consts::FRAC_PI_2);
@@ -121,16 +124,16 @@ proptest! {
 
 #[test]
 fn cone_angles_undefined_inside_or_without_relative_motion() {
-    let own = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
-    let inside = VehicleState::new(1.0, 0.0, 1.0, 1.0).unwrap();
-    assert_eq!(cone_angles(&own, &inside, 2.0), None);
-    let coincident = VehicleState::new(0.0, 0.0, 1.0, 1.0).unwrap();
-    assert_eq!(cone_angles(&own, &coincident, 2.0), None);
-    let escort = VehicleState::new(5.0, 0.0, 0.0, 1.0).unwrap();
-    assert_eq!(cone_angles(&own, &escort, 2.0), None);
-    assert!(!is_conflict(&own, &escort, 2.0));
+    let own = VehicleState::at(0.0, 0.0);
+    let inside = VehicleState::at(1.0, 0.0).with_heading(1.0);
+    assert_eq!(Relative::between(&own, &inside).cone_angles(2.0), None);
+    let coincident = VehicleState::at(0.0, 0.0).with_heading(1.0);
+    assert_eq!(Relative::between(&own, &coincident).cone_angles(2.0), None);
+    let escort = VehicleState::at(5.0, 0.0);
+    assert_eq!(Relative::between(&own, &escort).cone_angles(2.0), None);
+    assert!(!Relative::between(&own, &escort).is_conflict(2.0));
     assert!(
-        !is_conflict(&own, &inside, 2.0),
+        !Relative::between(&own, &inside).is_conflict(2.0),
         "a collision is not a conflict (Definition 2)"
     );
 }

@@ -6,7 +6,9 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use deconflict::{heading_cone, wrap_to_pi, Cone, VehicleState};
+use deconflict::angle::wrap_to_pi;
+use deconflict::reference::{heading_cone, Cone};
+use deconflict::VehicleState;
 use proptest::prelude::*;
 
 use crate::support::{
@@ -244,8 +246,8 @@ fn coincident_vehicles_have_an_empty_cone() {
         (1.0, 0.0),
         (0.0, 0.0),
     ] {
-        let own = VehicleState::new(3.0, -4.0, 0.3, vi).unwrap();
-        let other = VehicleState::new(3.0, -4.0, 2.0, vj).unwrap();
+        let own = VehicleState::at(3.0, -4.0).with_heading(0.3).with_speed(vi);
+        let other = VehicleState::at(3.0, -4.0).with_heading(2.0).with_speed(vj);
         let cone = heading_cone(&own, &other, 2.0);
         assert!(cone.is_empty(), "{vi} {vj}: {cone:?}");
         assert!(cone.inside_separation);
@@ -258,8 +260,8 @@ fn coincident_vehicles_have_an_empty_cone() {
 #[test]
 fn both_stopped_have_an_empty_cone() {
     for dist in [0.5, 2.0, 5.0] {
-        let own = VehicleState::new(0.0, 0.0, 0.0, 0.0).unwrap();
-        let other = VehicleState::new(dist, 0.0, PI, 0.0).unwrap();
+        let own = VehicleState::at(0.0, 0.0).with_speed(0.0);
+        let other = VehicleState::at(dist, 0.0).with_heading(PI).with_speed(0.0);
         assert!(heading_cone(&own, &other, 2.0).is_empty());
     }
 }
@@ -268,8 +270,8 @@ fn both_stopped_have_an_empty_cone() {
 /// conflicts (Definition 2), including heading 0 exactly.
 #[test]
 fn surrounded_by_a_faster_vehicle_contains_every_heading() {
-    let own = VehicleState::new(0.0, 0.0, 0.0, 0.1).unwrap();
-    let other = VehicleState::new(10.0, 0.0, PI, 1.0).unwrap();
+    let own = VehicleState::at(0.0, 0.0).with_speed(0.1);
+    let other = VehicleState::at(10.0, 0.0).with_heading(PI);
     let cone = heading_cone(&own, &other, 2.0);
     for psi in heading_grid(HEADINGS, 0.0).chain([0.0, -0.0, TAU, -TAU, 1e-300]) {
         assert!(in_cone(&own, psi, &other, 2.0), "truth at {psi}");
@@ -286,8 +288,10 @@ fn degenerate_cones_are_finite() {
         for &vj in &speeds {
             for &dist in &distances {
                 for heading in [0.0, FRAC_PI_2, PI, 3.0] {
-                    let own = VehicleState::new(0.0, 0.0, 0.0, vi).unwrap();
-                    let other = VehicleState::new(dist, 0.0, heading, vj).unwrap();
+                    let own = VehicleState::at(0.0, 0.0).with_speed(vi);
+                    let other = VehicleState::at(dist, 0.0)
+                        .with_heading(heading)
+                        .with_speed(vj);
                     let cone = heading_cone(&own, &other, 2.0);
                     for arc in cone.arcs() {
                         assert!(arc.lo.is_finite() && arc.width.is_finite(), "{cone:?}");

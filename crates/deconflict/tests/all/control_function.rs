@@ -3,7 +3,7 @@
 
 use std::f64::consts::TAU;
 
-use deconflict::{control_function, control_function_piece, Params, Piece, Saturation};
+use deconflict::{control_function, Params, Piece, Saturation};
 use proptest::prelude::*;
 
 use crate::support::config;
@@ -37,7 +37,7 @@ fn assert_triples(u_d: f64, u_max: f64, e: f64) {
     let p = params(u_max, e, Saturation::Symmetric);
     for (gp, gm, u) in triples(u_d, u_max, e) {
         assert_eq!(
-            control_function(gp, gm, u_d, &p),
+            control_function(gp, gm, u_d, &p).0,
             u,
             "F({gp}, {gm}; u_d = {u_d}, u_max = {u_max}, ε = {e})"
         );
@@ -70,39 +70,33 @@ fn bands_blend_linearly() {
     let u_d = 0.5; // Fig. 3
     for t in [0.25, 0.5, 0.75] {
         let g = 0.1 * t;
-        let right_band = control_function_piece(g, 1.0, u_d, &p);
+        let right_band = control_function(g, 1.0, u_d, &p);
         assert!((right_band.0 - (1.0 + (u_d - 1.0) * t)).abs() < 1e-15);
         assert_eq!(right_band.1, Piece::RightBand);
-        let left_band = control_function_piece(1.0, g, u_d, &p);
+        let left_band = control_function(1.0, g, u_d, &p);
         assert!((left_band.0 - (-1.0 + (u_d + 1.0) * t)).abs() < 1e-15);
         assert_eq!(left_band.1, Piece::LeftBand);
     }
+    assert_eq!(control_function(0.2, 0.2, u_d, &p), (u_d, Piece::Desired));
+    assert_eq!(control_function(-0.5, 3.0, u_d, &p), (1.0, Piece::FullLeft));
     assert_eq!(
-        control_function_piece(0.2, 0.2, u_d, &p),
-        (u_d, Piece::Desired)
-    );
-    assert_eq!(
-        control_function_piece(-0.5, 3.0, u_d, &p),
-        (1.0, Piece::FullLeft)
-    );
-    assert_eq!(
-        control_function_piece(3.0, -0.5, u_d, &p),
+        control_function(3.0, -0.5, u_d, &p),
         (-1.0, Piece::FullRight)
     );
-    assert_eq!(control_function_piece(0.05, 0.05, u_d, &p).1, Piece::Corner);
+    assert_eq!(control_function(0.05, 0.05, u_d, &p).1, Piece::Corner);
     // Beyond 2π F keeps its value (extension by constant neighbours).
-    assert_eq!(control_function(9.0, 9.0, u_d, &p), u_d);
+    assert_eq!(control_function(9.0, 9.0, u_d, &p).0, u_d);
     assert_eq!(
-        control_function(0.05, 9.0, u_d, &p),
-        control_function(0.05, TAU, u_d, &p)
+        control_function(0.05, 9.0, u_d, &p).0,
+        control_function(0.05, TAU, u_d, &p).0
     );
 }
 
 /// Lipschitz constant claimed in law.rs: |ΔF| ≤ (4 u_max / ε)(|Δγ⁺| + |Δγ⁻|). The 1e-12 absorbs
 /// rounding of the blends (values are O(u_max) ≤ 10, so a few ulps are ≪ 1e-12).
 fn lipschitz_ok(a: (f64, f64), b: (f64, f64), u_d: f64, p: &Params) -> bool {
-    let fa = control_function(a.0, a.1, u_d, p);
-    let fb = control_function(b.0, b.1, u_d, p);
+    let fa = control_function(a.0, a.1, u_d, p).0;
+    let fb = control_function(b.0, b.1, u_d, p).0;
     let bound = 4.0 * p.u_max / p.epsilon * ((a.0 - b.0).abs() + (a.1 - b.1).abs()) + 1e-12;
     (fa - fb).abs() <= bound
 }
@@ -213,8 +207,8 @@ proptest! {
         let (lo, hi) = p.desired_limits();
         prop_assert!(lo <= u_d && u_d <= hi);
         let other = other * e; // scale so the corner is well sampled
-        prop_assert!(control_function(0.0, other, u_d, &p) >= 0.0, "γ⁺ = 0, γ⁻ = {}", other);
-        prop_assert!(control_function(other, 0.0, u_d, &p) <= 0.0, "γ⁻ = 0, γ⁺ = {}", other);
+        prop_assert!(control_function(0.0, other, u_d, &p).0 >= 0.0, "γ⁺ = 0, γ⁻ = {}", other);
+        prop_assert!(control_function(other, 0.0, u_d, &p).0 <= 0.0, "γ⁻ = 0, γ⁺ = {}", other);
     }
 }
 
@@ -233,7 +227,7 @@ proptest! {
     ) {
         let p = params(u_max, e, sat);
         let (u_d, _) = p.saturate_desired(raw).unwrap();
-        let u = control_function(gp, gm, u_d, &p);
+        let u = control_function(gp, gm, u_d, &p).0;
         prop_assert!(u.is_finite() && u.abs() <= u_max, "F({}, {}) = {}", gp, gm, u);
     }
 }
@@ -253,6 +247,6 @@ proptest! {
         let p = params(u_max, e, Saturation::Symmetric);
         let (a, b) = domain_point(raw, e);
         let u_d = k * u_max;
-        prop_assert_eq!(control_function(a, b, u_d, &p), -control_function(b, a, -u_d, &p));
+        prop_assert_eq!(control_function(a, b, u_d, &p).0, -control_function(b, a, -u_d, &p).0);
     }
 }

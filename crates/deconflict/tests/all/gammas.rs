@@ -9,14 +9,12 @@
 
 use std::f64::consts::{PI, TAU};
 
-use deconflict::{
-    gammas_of, Controller, Gammas, Params, Saturation, Sensed, Situation, Turn, VehicleState,
-    TIE_TOLERANCE,
-};
+use deconflict::reference::{gammas, TIE_TOLERANCE};
+use deconflict::{Controller, Gammas, Params, Saturation, Sensed, Situation, Turn, VehicleState};
 use proptest::prelude::*;
 
 use crate::support::{
-    cone_margin, config, flips_at, in_cone, other_speed, robust, speeds, EDGE_TOL,
+    as_sensed, cone_margin, config, flips_at, in_cone, other_speed, robust, speeds, EDGE_TOL,
 };
 
 const SEED_SNAPSHOTS: u64 = 0x2008_0025;
@@ -48,22 +46,20 @@ fn snapshot(common_separation: bool) -> impl Strategy<Value = Snapshot> {
         prop::collection::vec(neighbour, 1..=12),
     )
         .prop_map(move |((x, y, heading, speed), d_common, raw)| {
-            let own = VehicleState::new(x, y, heading, speed).unwrap();
+            let own = VehicleState::at(x, y)
+                .with_heading(heading)
+                .with_speed(speed);
             let sensed = raw
                 .into_iter()
                 .map(|(bearing, k, h, rel, factor, d_own)| {
                     let d_sep = if common_separation { d_common } else { d_own };
                     let dist = k * d_sep;
-                    Sensed {
-                        state: VehicleState::new(
-                            x + dist * bearing.cos(),
-                            y + dist * bearing.sin(),
-                            h,
-                            other_speed(speed, rel, factor),
-                        )
-                        .unwrap(),
+                    Sensed::new(
+                        &VehicleState::at(x + dist * bearing.cos(), y + dist * bearing.sin())
+                            .with_heading(h)
+                            .with_speed(other_speed(speed, rel, factor)),
                         d_sep,
-                    }
+                    )
                 })
                 .collect();
             Snapshot { own, sensed }
@@ -74,7 +70,7 @@ fn snapshot(common_separation: bool) -> impl Strategy<Value = Snapshot> {
 fn margin(s: &Snapshot, psi: f64) -> f64 {
     s.sensed
         .iter()
-        .map(|n| cone_margin(&s.own, psi, &n.state, n.d_sep))
+        .map(|n| cone_margin(&s.own, psi, &n.state(), n.d_sep()))
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
@@ -136,7 +132,7 @@ fn edge(
     let n = &s.sensed[j];
     prop_assert!(
         flips_at(
-            |p| in_cone(&s.own, p, &n.state, n.d_sep),
+            |p| in_cone(&s.own, p, &n.state(), n.d_sep()),
             at,
             dir,
             before,
@@ -267,25 +263,24 @@ fn params(d_sep: f64) -> Params {
 proptest! {
     #![proptest_config(config(1024, SEED_SNAPSHOTS))]
 
-    /// Controller::decide with one d_sep: γ± against the brute-force walk; gammas_of agrees;
-    /// u is F(γ⁺, γ⁻).
+    /// Controller::decide with one d_sep: γ± against the brute-force walk; the reference
+    /// `gammas` agrees; u is F(γ⁺, γ⁻).
     #[test]
     fn gammas_match_brute_force(s in snapshot(true), u_desired in -1.0..1.0f64) {
-        let d_sep = s.sensed[0].d_sep;
+        let d_sep = s.sensed[0].d_sep();
         let mut controller = Controller::new(params(d_sep)).unwrap();
-        let states: Vec<VehicleState> = s.sensed.iter().map(|n| n.state).collect();
-        let decision = controller.decide(&s.own, u_desired, &states).unwrap();
+        let decision = controller.decide(&s.own, u_desired, &s.sensed).unwrap();
         check_gammas(&s, &decision.gammas)?;
-        assert_same_gammas(&decision.gammas, &gammas_of(&s.own, &s.sensed))?;
+        assert_same_gammas(&decision.gammas, &gammas(&s.own, &s.sensed))?;
         let u = deconflict::control_function(
-            decision.gamma_plus(), decision.gamma_minus(), u_desired, controller.params());
-        prop_assert_eq!(decision.u, u);
+            decision.gammas.gamma_plus, decision.gammas.gamma_minus, u_desired, controller.params());
+        prop_assert_eq!((decision.u, decision.piece), u);
         prop_assert!(decision.u.abs() <= 1.0);
         let inside = s.sensed.iter()
             .filter(|n| {
-                let dx = n.state.position.x - s.own.position.x;
-                let dy = n.state.position.y - s.own.position.y;
-                dx.hypot(dy) < n.d_sep
+                let dx = n.state().position.x - s.own.position.x;
+                let dy = n.state().position.y - s.own.position.y;
+                dx.hypot(dy) < n.d_sep()
             })
             .count();
         prop_assert_eq!(decision.separation_violations, inside);
@@ -295,39 +290,37 @@ proptest! {
 proptest! {
     #![proptest_config(config(256, SEED_PER_PAIR_SEPARATION))]
 
-    /// decide_with and gammas_of with a different d_sep per sensed vehicle.
+    /// `decide` and the reference `gammas` with a different d_sep per sensed vehicle.
     #[test]
     fn gammas_with_per_pair_separation_match_brute_force(s in snapshot(false)) {
         let mut controller = Controller::new(Params::default()).unwrap();
-        let decision = controller.decide_with(&s.own, 0.0, s.sensed.iter().copied()).unwrap();
+        let decision = controller.decide(&s.own, 0.0, &s.sensed).unwrap();
         check_gammas(&s, &decision.gammas)?;
-        assert_same_gammas(&decision.gammas, &gammas_of(&s.own, &s.sensed))?;
+        assert_same_gammas(&decision.gammas, &gammas(&s.own, &s.sensed))?;
     }
 }
 
 #[test]
 fn no_cones_give_pi() {
-    let own = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
-    let g = gammas_of(&own, &[]);
+    let own = VehicleState::at(0.0, 0.0);
+    let g = gammas(&own, &[]);
     assert_eq!(
         (g.gamma_plus, g.gamma_minus, g.situation),
         (PI, PI, Situation::Clear)
     );
     // A vehicle behind and flying away faster has no cone at all.
-    let away = VehicleState::new(-10.0, 0.0, PI, 2.0).unwrap();
-    let g = gammas_of(
-        &own,
-        &[Sensed {
-            state: away,
-            d_sep: 2.0,
-        }],
-    );
+    let away = VehicleState::at(-10.0, 0.0)
+        .with_heading(PI)
+        .with_speed(2.0);
+    let g = gammas(&own, &[Sensed::new(&away, 2.0)]);
     assert_eq!(
         (g.gamma_plus, g.gamma_minus, g.situation),
         (PI, PI, Situation::Clear)
     );
     let mut controller = Controller::new(Params::default()).unwrap();
-    let d = controller.decide(&own, 0.3, &[away]).unwrap();
+    let d = controller
+        .decide(&own, 0.3, &as_sensed(&[away], 2.0))
+        .unwrap();
     assert_eq!(d.u, 0.3);
     assert!(d.follows_desired());
 }
@@ -337,15 +330,9 @@ fn no_cones_give_pi() {
 #[test]
 fn symmetric_head_on_tie_goes_left() {
     for dist in [3.0, 10.0, 100.0] {
-        let own = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
-        let other = VehicleState::new(dist, 0.0, PI, 1.0).unwrap();
-        let g = gammas_of(
-            &own,
-            &[Sensed {
-                state: other,
-                d_sep: 2.0,
-            }],
-        );
+        let own = VehicleState::at(0.0, 0.0);
+        let other = VehicleState::at(dist, 0.0).with_heading(PI);
+        let g = gammas(&own, &[Sensed::new(&other, 2.0)]);
         assert_eq!(
             g.situation,
             Situation::Conflict { exit: Turn::Left },
@@ -356,13 +343,7 @@ fn symmetric_head_on_tie_goes_left() {
         assert!((g.gamma_plus + 2.0 * alpha).abs() < 1e-12, "{g:?}");
         assert!((g.gamma_minus - (TAU - 2.0 * alpha)).abs() < 1e-12, "{g:?}");
         // The mirror image (other vehicle's view) agrees: also left.
-        let g2 = gammas_of(
-            &other,
-            &[Sensed {
-                state: own,
-                d_sep: 2.0,
-            }],
-        );
+        let g2 = gammas(&other, &[Sensed::new(&own, 2.0)]);
         assert_eq!(
             g2.situation,
             Situation::Conflict { exit: Turn::Left },
@@ -374,16 +355,10 @@ fn symmetric_head_on_tie_goes_left() {
 /// Just off the tie (by far more than TIE_TOLERANCE) the nearer exit wins either way.
 #[test]
 fn nearer_exit_wins_off_the_tie() {
-    let own = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
-    let other = VehicleState::new(10.0, 0.0, PI, 1.0).unwrap();
+    let own = VehicleState::at(0.0, 0.0);
+    let other = VehicleState::at(10.0, 0.0).with_heading(PI);
     for (heading, exit) in [(1e-6, Turn::Left), (-1e-6, Turn::Right)] {
-        let g = gammas_of(
-            &own.with_heading(heading),
-            &[Sensed {
-                state: other,
-                d_sep: 2.0,
-            }],
-        );
+        let g = gammas(&own.with_heading(heading), &[Sensed::new(&other, 2.0)]);
         assert_eq!(
             g.situation,
             Situation::Conflict { exit },
@@ -397,20 +372,11 @@ fn nearer_exit_wins_off_the_tie() {
 /// must be united").
 #[test]
 fn overlapping_cones_are_united() {
-    let own = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
-    let a = VehicleState::new(10.0, 0.0, PI, 1.0).unwrap(); // cone centred on 0
-    let b = VehicleState::new(10.0 * 0.3f64.cos(), 10.0 * 0.3f64.sin(), PI + 0.3, 1.0).unwrap(); // head-on: centred on 0.3
-    let sensed = [
-        Sensed {
-            state: a,
-            d_sep: 2.0,
-        },
-        Sensed {
-            state: b,
-            d_sep: 2.0,
-        },
-    ];
-    let g = gammas_of(&own.with_heading(0.05), &sensed);
+    let own = VehicleState::at(0.0, 0.0);
+    let a = VehicleState::at(10.0, 0.0).with_heading(PI); // cone centred on 0
+    let b = VehicleState::at(10.0 * 0.3f64.cos(), 10.0 * 0.3f64.sin()).with_heading(PI + 0.3); // head-on: centred on 0.3
+    let sensed = [Sensed::new(&a, 2.0), Sensed::new(&b, 2.0)];
+    let g = gammas(&own.with_heading(0.05), &sensed);
     let alpha = (0.2f64).asin();
     // Left exit of the union is b's left edge at 0.3 + 2α; right exit a's at −2α.
     let left = 0.3 + 2.0 * alpha - 0.05;
@@ -444,7 +410,7 @@ proptest! {
         let Some((minus, plus)) = crate::cone_membership::paper_cone_equal_speeds(&own, &other, d_sep) else {
             return Ok(());
         };
-        let g = gammas_of(&own, &[Sensed { state: other, d_sep }]);
+        let g = gammas(&own, &[Sensed::new(&other, d_sep)]);
         let psi = own.heading;
         let wrap = |a: f64| a.rem_euclid(TAU);
         let width = wrap(plus - minus);

@@ -1,9 +1,10 @@
 //! The controller's trigonometry-free hot path against the radian reference implementation
-//! (`heading_cone` + `united_gammas`, via `gammas_of`), on seeded snapshots weighted toward
+//! (`reference::heading_cone` + `reference::gammas_of_arcs`, via `reference::gammas`), on seeded snapshots weighted toward
 //! the hard cases: neighbours just outside d_sep (near-full cones), unequal speeds, and the
 //! equal-speed edge at ψ_j.
 
-use deconflict::{gammas_of, Controller, Neighbour, Params, Sensed, Vec2, VehicleState};
+use deconflict::reference::gammas;
+use deconflict::{Controller, Params, Sensed, Sensing, VehicleState};
 use proptest::prelude::*;
 
 use crate::support::config;
@@ -30,26 +31,20 @@ proptest! {
         heading in -10.0..10.0f64,
         others in prop::collection::vec(neighbour(), 1..14),
     ) {
-        let own = VehicleState::new(0.0, 0.0, heading, 1.0).unwrap();
+        let own = VehicleState::at(0.0, 0.0).with_heading(heading);
         let sensed: Vec<Sensed> = others
             .iter()
-            .map(|&(r, b, h, v)| Sensed {
-                state: VehicleState::new(r * b.cos(), r * b.sin(), h, v).unwrap(),
-                d_sep: 2.0,
-            })
+            .map(|&(r, b, h, v)| Sensed::new(&VehicleState::at(r * b.cos(), r * b.sin()).with_heading(h).with_speed(v), 2.0))
             .collect();
-        let neighbours: Vec<Neighbour> =
-            sensed.iter().map(|s| Neighbour::from_state(&s.state, s.d_sep)).collect();
         let mut controller = Controller::new(Params::default()).unwrap();
-        let fast = controller.decide_neighbours(&own, 0.2, &neighbours).unwrap().gammas;
-        let reference = gammas_of(&own, &sensed);
+        let fast = controller.decide(&own, 0.2, &sensed).unwrap().gammas;
+        let reference = gammas(&own, &sensed);
         prop_assert_eq!(fast.situation, reference.situation, "{:?} vs {:?}", fast, reference);
         prop_assert!((fast.gamma_plus - reference.gamma_plus).abs() <= 1e-9, "{:?} vs {:?}", fast, reference);
         prop_assert!((fast.gamma_minus - reference.gamma_minus).abs() <= 1e-9, "{:?} vs {:?}", fast, reference);
-        // decide (states) and decide_neighbours (precomputed velocities) are the same call.
-        let states: Vec<VehicleState> = sensed.iter().map(|s| s.state).collect();
-        let via_states = controller.decide(&own, 0.2, &states).unwrap().gammas;
-        prop_assert_eq!(via_states, fast);
+        // A `Sensed` rebuilt from its state is the same vehicle (derived fields included).
+        let rebuilt: Vec<Sensed> = sensed.iter().map(|s| Sensed::new(&s.state(), s.d_sep())).collect();
+        prop_assert_eq!(&rebuilt, &sensed);
         // The united arcs (built on demand) cover exactly the headings some cone covers,
         // away from edges (1e-6 rad, as in cone_membership).
         let cones: Vec<_> = controller.cones().collect();
@@ -58,7 +53,7 @@ proptest! {
             let offset = k as f64 * std::f64::consts::TAU / 720.0 + 1e-4;
             let psi = heading + offset;
             let near_edge = cones.iter().any(|c| {
-                let lo = deconflict::wrap_to_tau(psi - c.arc.lo);
+                let lo = deconflict::angle::wrap_to_tau(psi - c.arc.lo);
                 lo < 1e-6 || (lo - c.arc.width).abs() < 1e-6
             });
             if near_edge {
@@ -85,19 +80,19 @@ proptest! {
         others in prop::collection::vec(neighbour(), 0..14),
         slot in 0usize..20,
     ) {
-        let own = VehicleState::new(0.0, 0.0, heading, 1.0).unwrap();
-        let neighbours: Vec<Neighbour> = others
+        let own = VehicleState::at(0.0, 0.0).with_heading(heading);
+        let neighbours: Vec<Sensed> = others
             .iter()
             .map(|&(r, b, h, v)| {
-                Neighbour::from_state(&VehicleState::new(r * b.cos(), r * b.sin(), h, v).unwrap(), 2.0)
+                Sensed::new(&VehicleState::at(r * b.cos(), r * b.sin()).with_heading(h).with_speed(v), 2.0)
             })
             .collect();
         let own_index = slot.min(neighbours.len());
         let mut all = neighbours.clone();
-        all.insert(own_index, Neighbour::from_state(&own, 2.0));
+        all.insert(own_index, Sensed::new(&own, 2.0));
         let mut controller = Controller::new(Params::default()).unwrap();
-        let alone = controller.decide_neighbours(&own, 0.2, &neighbours).unwrap();
-        let shared = controller.decide_neighbours_except(&own, 0.2, &all, own_index).unwrap();
+        let alone = controller.decide(&own, 0.2, &neighbours).unwrap();
+        let shared = controller.decide(&own, 0.2, Sensing::shared(&all, own_index)).unwrap();
         let shift = |s: Option<usize>| s.map(|i| if i >= own_index { i + 1 } else { i });
         prop_assert_eq!(shared.u.to_bits(), alone.u.to_bits());
         prop_assert_eq!(shared.gammas.situation, alone.gammas.situation);
@@ -106,25 +101,18 @@ proptest! {
         prop_assert_eq!(shared.gammas.plus_source, shift(alone.gammas.plus_source));
         prop_assert_eq!(shared.gammas.minus_source, shift(alone.gammas.minus_source));
         prop_assert_eq!(shared.separation_violations, alone.separation_violations);
-        let prepared = controller
-            .decide_prepared(&own, Vec2::from_angle(heading), 0.2, &all, Some(own_index))
-            .unwrap();
-        prop_assert_eq!(prepared, shared);
+        // The own entry as a direction cache gives the same bits; a stale one (another
+        // heading) is ignored, not trusted.
+        let cached = Sensed::new(&own, 2.0);
+        let stale = Sensed::new(&own.with_heading(heading + 1.0), 2.0);
+        for hint in [&cached, &stale] {
+            let hinted = controller.decide(&own, 0.2, Sensing::list(&neighbours).with_own(hint)).unwrap();
+            prop_assert_eq!(hinted, alone);
+        }
         // Past the end: nothing skipped.
-        let past = controller.decide_neighbours_except(&own, 0.2, &neighbours, usize::MAX).unwrap();
+        let past = controller.decide(&own, 0.2, Sensing::shared(&neighbours, usize::MAX)).unwrap();
         prop_assert_eq!(past, alone);
     }
-}
-
-/// A precomputed own direction that is not finite is refused, naming the field.
-#[test]
-fn prepared_direction_must_be_finite() {
-    let own = VehicleState::new(0.0, 0.0, 0.3, 1.0).unwrap();
-    let mut controller = Controller::new(Params::default()).unwrap();
-    let err = controller
-        .decide_prepared(&own, Vec2::new(f64::NAN, 0.0), 0.0, &[], None)
-        .unwrap_err();
-    assert!(err.to_string().contains("own_direction.x"), "{err}");
 }
 
 /// The controller can move to and be shared between threads (embedding contract).
@@ -139,24 +127,22 @@ fn controller_is_send_and_sync() {
 /// nothing (counted by this test binary's allocator, on this thread only).
 #[test]
 fn steady_state_calls_do_not_allocate() {
-    let own = VehicleState::new(0.0, 0.0, 0.3, 1.0).unwrap();
-    let others: Vec<Neighbour> = (0..12)
+    let own = VehicleState::at(0.0, 0.0).with_heading(0.3);
+    let others: Vec<Sensed> = (0..12)
         .map(|i| {
             let a = i as f64 * 0.5;
-            let s = VehicleState::new(6.0 * a.cos(), 6.0 * a.sin(), a + 3.0, 1.0).unwrap();
-            Neighbour::from_state(&s, 2.0)
+            let s = VehicleState::at(6.0 * a.cos(), 6.0 * a.sin()).with_heading(a + 3.0);
+            Sensed::new(&s, 2.0)
         })
         .collect();
     let mut controller = Controller::new(Params::default()).unwrap();
-    controller.decide_neighbours(&own, 0.0, &others).unwrap();
+    controller.decide(&own, 0.0, &others).unwrap();
     let before = crate::support::allocations_on_this_thread();
     let mut conflicts = 0;
     for k in 0..=others.len() {
         for heading in [0.3, 2.0, 4.0] {
             let own = own.with_heading(heading);
-            let d = controller
-                .decide_neighbours(&own, 0.1, &others[..k])
-                .unwrap();
+            let d = controller.decide(&own, 0.1, &others[..k]).unwrap();
             conflicts += usize::from(d.in_conflict());
         }
     }

@@ -8,12 +8,13 @@
 
 use std::f64::consts::{PI, TAU};
 
+use deconflict::live::cone as live_cone;
 use deconflict::{
-    live_cone, Controller, Exit, HeadingArc, Live, Params, Situation, Turn, VehicleState,
+    Controller, Exit, HeadingArc, Live, Params, Sensed, Situation, Turn, VehicleState,
 };
 use proptest::prelude::*;
 
-use crate::support::{circle_distance, config, heading_grid, pair, robust};
+use crate::support::{as_sensed, circle_distance, config, heading_grid, pair, robust};
 
 const SEED_TRUNCATED: u64 = 0x2026_0010;
 const SEED_MARGIN: u64 = 0x2026_0011;
@@ -115,7 +116,7 @@ proptest! {
                 if contains(&truth, heading) {
                     continue;
                 }
-                let d = controller.decide(&own.with_heading(heading), u_desired, &[other]).unwrap();
+                let d = controller.decide(&own.with_heading(heading), u_desired, &as_sensed(&[other], d_sep)).unwrap();
                 prop_assert!(sign * d.u >= -tol, "heading {} beside {:?}: {:?}", heading, arc, d);
             }
         }
@@ -125,7 +126,7 @@ proptest! {
     #[test]
     fn widened_arcs_grow_by_delta(lo in 0.0..TAU, width in 0.01..TAU, delta in 0.0..3.0f64) {
         let arc = HeadingArc { lo, width };
-        let w = deconflict::widened(arc, delta);
+        let w = deconflict::live::widened(arc, delta);
         if width + 2.0 * delta >= TAU {
             prop_assert_eq!(w.width, TAU);
         } else {
@@ -150,8 +151,8 @@ proptest! {
         let others = [other, third];
         let paper = Params { d_sep, ..Params::default() };
         let live = paper.with_live(horizon_only(1e12)).unwrap();
-        let a = Controller::new(paper).unwrap().decide(&own, u_desired, &others).unwrap();
-        let b = Controller::new(live).unwrap().decide(&own, u_desired, &others).unwrap();
+        let a = Controller::new(paper).unwrap().decide(&own, u_desired, &as_sensed(&others, d_sep)).unwrap();
+        let b = Controller::new(live).unwrap().decide(&own, u_desired, &as_sensed(&others, d_sep)).unwrap();
         let near_tie = match a.gammas.situation {
             Situation::Conflict { .. } => (a.gammas.gamma_plus + a.gammas.gamma_minus).abs() < 1e-6
                 || (a.gammas.gamma_plus.abs() - a.gammas.gamma_minus.abs()).abs() < 1e-6,
@@ -231,11 +232,11 @@ fn bad_options_name_the_field() {
 /// One head-on neighbour straight ahead, offset so that the left exit is shorter than the
 /// right one by `advantage` (rad, in heading space).
 fn decide_exit(exit: Exit, advantage: f64) -> Turn {
-    let own = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
+    let own = VehicleState::at(0.0, 0.0);
     // With equal speeds and ψ_j = π the heading cone is (2b − 2α, 2b + 2α) for bearing b
     // (eq. (21)): the right exit minus the left one is −4b.
     let b = -advantage / 4.0;
-    let other = VehicleState::new(10.0 * b.cos(), 10.0 * b.sin(), PI, 1.0).unwrap();
+    let other = VehicleState::at(10.0 * b.cos(), 10.0 * b.sin()).with_heading(PI);
     let params = Params::default()
         .with_live(Live {
             exit,
@@ -244,7 +245,7 @@ fn decide_exit(exit: Exit, advantage: f64) -> Turn {
         .unwrap();
     let d = Controller::new(params)
         .unwrap()
-        .decide(&own, 0.0, &[other])
+        .decide(&own, 0.0, &as_sensed(&[other], 2.0))
         .unwrap();
     match d.gammas.situation {
         Situation::Conflict { exit } => exit,
@@ -269,16 +270,18 @@ fn the_shared_sense_turns_right_unless_left_is_clearly_shorter() {
 fn a_vehicle_surrounded_within_the_horizon_takes_the_heading_that_stays_clear_longest() {
     // Eight vehicles on a ring of radius 5 fly toward the own vehicle: within τ = 2π every
     // heading conflicts, within a shorter horizon the gaps between them open.
-    let own = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
+    let own = VehicleState::at(0.0, 0.0);
     let ring: Vec<VehicleState> = (0..8)
         .map(|k| {
             let bearing = k as f64 * TAU / 8.0;
-            VehicleState::new(5.0 * bearing.cos(), 5.0 * bearing.sin(), bearing + PI, 1.0).unwrap()
+            VehicleState::at(5.0 * bearing.cos(), 5.0 * bearing.sin()).with_heading(bearing + PI)
         })
         .collect();
     let live = Live::recommended(1.0, 0.1);
     let mut controller = Controller::new(Params::default().with_live(live).unwrap()).unwrap();
-    let d = controller.decide(&own, 0.0, &ring).unwrap();
+    let d = controller
+        .decide(&own, 0.0, &as_sensed(&ring, 2.0))
+        .unwrap();
     assert_ne!(d.gammas.situation, Situation::Surrounded, "{d:?}");
     assert!(d.u.is_finite() && d.u.abs() <= 1.0);
     // Every heading is within the cones at the full horizon…
@@ -291,17 +294,18 @@ fn a_vehicle_surrounded_within_the_horizon_takes_the_heading_that_stays_clear_lo
 
 #[test]
 fn the_live_two_vehicle_bound_extends_eq_40() {
-    let paper = deconflict::theorem2_min_separation(1.0, 1.0, 2.0).unwrap();
+    let paper = deconflict::bounds::theorem2_min_separation(1.0, 1.0, 2.0).unwrap();
     let nearest = Live {
         exit: Exit::Nearest,
         ..Live::recommended(1.0, 0.1)
     };
     assert_eq!(
-        deconflict::live_min_separation(1.0, 1.0, 2.0, &nearest).unwrap(),
+        deconflict::bounds::live_min_separation(1.0, 1.0, 2.0, &nearest).unwrap(),
         paper
     );
     let shared =
-        deconflict::live_min_separation(1.0, 1.0, 2.0, &Live::recommended(1.0, 0.1)).unwrap();
+        deconflict::bounds::live_min_separation(1.0, 1.0, 2.0, &Live::recommended(1.0, 0.1))
+            .unwrap();
     // ρ = 2, s = sin(1/8): 2s + √(4s² + 12).
     let s = 0.125f64.sin();
     assert!((shared - (2.0 * s + (4.0 * s * s + 12.0).sqrt())).abs() < 1e-12);
@@ -312,7 +316,7 @@ fn the_live_two_vehicle_bound_extends_eq_40() {
         ..Live::recommended(1.0, 0.1)
     };
     assert_eq!(
-        deconflict::live_min_separation(1.0, 1.0, 2.0, &pair).unwrap(),
+        deconflict::bounds::live_min_separation(1.0, 1.0, 2.0, &pair).unwrap(),
         shared
     );
 }
@@ -321,18 +325,14 @@ fn the_live_two_vehicle_bound_extends_eq_40() {
 /// allocate, conflicted, free, surrounded (fallback) or not.
 #[test]
 fn live_control_calls_do_not_allocate_in_steady_state() {
-    let own = VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap();
-    let others: Vec<VehicleState> = (0..24)
+    let own = VehicleState::at(0.0, 0.0);
+    let others: Vec<Sensed> = (0..24)
         .map(|k| {
             let bearing = k as f64 * TAU / 24.0 + 0.1;
             let dist = 3.0 + (k % 5) as f64;
-            VehicleState::new(
-                dist * bearing.cos(),
-                dist * bearing.sin(),
-                bearing + 2.9,
-                1.0,
-            )
-            .unwrap()
+            let s = VehicleState::at(dist * bearing.cos(), dist * bearing.sin())
+                .with_heading(bearing + 2.9);
+            Sensed::new(&s, 2.0)
         })
         .collect();
     let mut controller = Controller::new(Params::default().deconflict_live()).unwrap();
@@ -372,8 +372,12 @@ fn pair_exits(
     .with_live(live)
     .unwrap();
     let mut controller = Controller::new(params).unwrap();
-    let a = controller.decide(own, 0.0, &[*other]).unwrap();
-    let b = controller.decide(other, 0.0, &[*own]).unwrap();
+    let a = controller
+        .decide(own, 0.0, &as_sensed(&[*other], d_sep))
+        .unwrap();
+    let b = controller
+        .decide(other, 0.0, &as_sensed(&[*own], d_sep))
+        .unwrap();
     match (a.gammas.situation, b.gammas.situation) {
         (Situation::Conflict { exit: x }, Situation::Conflict { exit: y }) => Some((x, y)),
         _ => None,

@@ -9,7 +9,7 @@ use deconflict::{
 };
 use proptest::prelude::*;
 
-use crate::support::config;
+use crate::support::{as_sensed, config};
 
 const SEED_FINITE_INPUTS: u64 = 0x2008_0005;
 const SEED_NON_FINITE_INPUTS: u64 = 0x2008_0006;
@@ -80,19 +80,15 @@ proptest! {
             .into_iter()
             .map(|(s, coincide, d_sep)| {
                 let state = if coincide { VehicleState { position: own.position, ..s } } else { s };
-                Sensed { state, d_sep }
+                Sensed::new(&state, d_sep)
             })
             .collect();
         let mut controller = Controller::new(p).unwrap();
-        let states: Vec<VehicleState> = sensed.iter().map(|s| s.state).collect();
-        let decisions = [
-            controller.decide(&own, u_desired, &states).unwrap(),
-            controller.decide_with(&own, u_desired, sensed.iter().copied()).unwrap(),
-        ];
+        let decisions = [controller.decide(&own, u_desired, &sensed).unwrap()];
         for d in decisions {
             prop_assert!(d.u.is_finite() && d.u.abs() <= p.u_max, "u = {} ({:?})", d.u, d);
             prop_assert!(d.u_desired.is_finite());
-            let (g_plus, g_minus) = (d.gamma_plus(), d.gamma_minus());
+            let (g_plus, g_minus) = (d.gammas.gamma_plus, d.gammas.gamma_minus);
             prop_assert!(g_plus.is_finite() && g_minus.is_finite(), "{:?}", d);
             prop_assert!(g_plus + g_minus >= 0.0, "eq. (29): {:?}", d);
             if sensed.is_empty() {
@@ -135,33 +131,34 @@ proptest! {
     ) {
         let mut controller = Controller::new(Params::default()).unwrap();
 
-        let err = controller.decide(&with_bad(own, field, bad), 0.0, &sensed).unwrap_err();
+        let err = controller.decide(&with_bad(own, field, bad), 0.0, &as_sensed(&sensed, 2.0)).unwrap_err();
         prop_assert_eq!((err.field, err.neighbour, err.kind), (field, None, ErrorKind::NotFinite));
 
         let k = pick.index(sensed.len());
         let mut bad_sensed = sensed.clone();
         bad_sensed[k] = with_bad(sensed[k], field, bad);
-        let err = controller.decide(&own, 0.0, &bad_sensed).unwrap_err();
+        let err = controller.decide(&own, 0.0, &as_sensed(&bad_sensed, 2.0)).unwrap_err();
         prop_assert_eq!((err.field, err.neighbour, err.kind), (field, Some(k), ErrorKind::NotFinite));
         prop_assert!(err.to_string().contains(field), "{}", err);
         prop_assert!(err.to_string().contains(&format!("sensed vehicle {k}")), "{}", err);
 
-        let err = controller.decide(&own, bad, &sensed).unwrap_err();
+        let err = controller.decide(&own, bad, &as_sensed(&sensed, 2.0)).unwrap_err();
         prop_assert_eq!((err.field, err.neighbour), ("u_desired", None));
 
         // Per-pair separation: non-finite or non-positive d_sep of sensed vehicle k.
         for d_sep in [bad, 0.0, -1.0] {
-            let per_pair = sensed.iter().enumerate().map(|(i, s)| Sensed {
-                state: *s,
-                d_sep: if i == k { d_sep } else { 2.0 },
-            });
-            let err = controller.decide_with(&own, 0.0, per_pair).unwrap_err();
+            let per_pair: Vec<Sensed> = sensed
+                .iter()
+                .enumerate()
+                .map(|(i, s)| Sensed::new(s, if i == k { d_sep } else { 2.0 }))
+                .collect();
+            let err = controller.decide(&own, 0.0, &per_pair).unwrap_err();
             prop_assert_eq!((err.field, err.neighbour), ("d_sep", Some(k)));
         }
 
         // A negative speed is out of range, not a NaN downstream.
         bad_sensed[k] = with_bad(sensed[k], "speed", -1.0);
-        let err = controller.decide(&own, 0.0, &bad_sensed).unwrap_err();
+        let err = controller.decide(&own, 0.0, &as_sensed(&bad_sensed, 2.0)).unwrap_err();
         prop_assert_eq!((err.field, err.neighbour), ("speed", Some(k)));
         prop_assert!(matches!(err.kind, ErrorKind::OutOfRange(_)));
     }
@@ -171,17 +168,11 @@ proptest! {
 #[test]
 fn own_state_is_checked_first() {
     let mut controller = Controller::new(Params::default()).unwrap();
-    let own = with_bad(
-        VehicleState::new(0.0, 0.0, 0.0, 1.0).unwrap(),
-        "heading",
-        f64::NAN,
-    );
-    let other = with_bad(
-        VehicleState::new(5.0, 0.0, 0.0, 1.0).unwrap(),
-        "x",
-        f64::NAN,
-    );
-    let err = controller.decide(&own, f64::NAN, &[other]).unwrap_err();
+    let own = with_bad(VehicleState::at(0.0, 0.0), "heading", f64::NAN);
+    let other = with_bad(VehicleState::at(5.0, 0.0), "x", f64::NAN);
+    let err = controller
+        .decide(&own, f64::NAN, &as_sensed(&[other], 2.0))
+        .unwrap_err();
     assert_eq!((err.field, err.neighbour), ("heading", None));
 }
 
@@ -211,17 +202,17 @@ fn extreme_finite_values_never_give_nan() {
                 for &d_sep in &separations {
                     for &(u_max, epsilon) in &limits {
                         let p = Params::new(d_sep, u_max, epsilon, Saturation::Symmetric).unwrap();
-                        let own = VehicleState::new(-x, 0.5 * x, h, 1.0).unwrap();
-                        let other = VehicleState::new(x, -x, 2.0, v).unwrap();
+                        let own = VehicleState::at(-x, 0.5 * x).with_heading(h);
+                        let other = VehicleState::at(x, -x).with_heading(2.0).with_speed(v);
                         let d = Controller::new(p)
                             .unwrap()
-                            .decide(&own, 0.5, &[other, own])
+                            .decide(&own, 0.5, &as_sensed(&[other, own], d_sep))
                             .unwrap();
                         let ok = d.u.is_finite()
                             && d.u.abs() <= u_max
-                            && d.gamma_plus().is_finite()
-                            && d.gamma_minus().is_finite()
-                            && d.gamma_plus() + d.gamma_minus() >= 0.0;
+                            && d.gammas.gamma_plus.is_finite()
+                            && d.gammas.gamma_minus.is_finite()
+                            && d.gammas.gamma_plus + d.gammas.gamma_minus >= 0.0;
                         assert!(ok, "x {x} v {v} h {h} d_sep {d_sep} u_max {u_max}: {d:?}");
                     }
                 }

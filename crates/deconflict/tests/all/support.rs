@@ -184,15 +184,13 @@ pub fn pair_with(
     )
         .prop_map(
             |((x, y, heading, speed), (bearing, k, other_heading, factor), (d_sep, rel))| {
-                let own = VehicleState::new(x, y, heading, speed).unwrap();
+                let own = VehicleState::at(x, y)
+                    .with_heading(heading)
+                    .with_speed(speed);
                 let dist = d_sep * k;
-                let other = VehicleState::new(
-                    x + dist * bearing.cos(),
-                    y + dist * bearing.sin(),
-                    other_heading,
-                    other_speed(speed, rel, factor),
-                )
-                .unwrap();
+                let other = VehicleState::at(x + dist * bearing.cos(), y + dist * bearing.sin())
+                    .with_heading(other_heading)
+                    .with_speed(other_speed(speed, rel, factor));
                 (own, other, d_sep, rel)
             },
         )
@@ -237,4 +235,12 @@ static GLOBAL: CountingAllocator = CountingAllocator;
 /// Allocations (and reallocations) made so far by the calling thread.
 pub fn allocations_on_this_thread() -> usize {
     ALLOCATIONS.with(|c| c.get())
+}
+
+/// `states` as sensed vehicles, all to be kept `d_sep` away.
+pub fn as_sensed(states: &[VehicleState], d_sep: f64) -> Vec<deconflict::Sensed> {
+    states
+        .iter()
+        .map(|s| deconflict::Sensed::new(s, d_sep))
+        .collect()
 }

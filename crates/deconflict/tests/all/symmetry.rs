@@ -3,7 +3,9 @@
 
 use std::f64::consts::TAU;
 
-use deconflict::{cone_angles, heading_cone, is_collision, is_conflict, VehicleState};
+use deconflict::pair::Relative;
+use deconflict::reference::heading_cone;
+use deconflict::VehicleState;
 use proptest::prelude::*;
 
 use crate::support::{circle_distance, cone_margin, config, heading_grid, pair, robust};
@@ -30,8 +32,8 @@ proptest! {
         for psi_i in heading_grid(36, offset) {
             let i = own.with_heading(psi_i);
             let j = other;
-            prop_assert_eq!(is_conflict(&i, &j, d_sep), is_conflict(&j, &i, d_sep));
-            prop_assert_eq!(is_collision(&i, &j, d_sep), is_collision(&j, &i, d_sep));
+            prop_assert_eq!(Relative::between(&i, &j).is_conflict(d_sep), Relative::between(&j, &i).is_conflict(d_sep));
+            prop_assert_eq!(Relative::between(&i, &j).is_collision(d_sep), Relative::between(&j, &i).is_collision(d_sep));
 
             let in_i = heading_cone(&i, &j, d_sep).contains(i.heading);
             let in_j = heading_cone(&j, &i, d_sep).contains(j.heading);
@@ -39,12 +41,12 @@ proptest! {
             let robust_j = robust(|p| cone_margin(&j, p, &i, d_sep), j.heading);
             if robust_i.is_some() && robust_j.is_some() {
                 prop_assert_eq!(in_i, in_j, "ψ_i {} ψ_j {}", i.heading, j.heading);
-                if !is_collision(&i, &j, d_sep) {
-                    prop_assert_eq!(in_i, is_conflict(&i, &j, d_sep));
+                if !Relative::between(&i, &j).is_collision(d_sep) {
+                    prop_assert_eq!(in_i, Relative::between(&i, &j).is_conflict(d_sep));
                 }
             }
 
-            match (cone_angles(&i, &j, d_sep), cone_angles(&j, &i, d_sep)) {
+            match (Relative::between(&i, &j).cone_angles(d_sep), Relative::between(&j, &i).cone_angles(d_sep)) {
                 (Some(a), Some(b)) => {
                     prop_assert!(circle_distance(a.beta, b.beta) < 1e-12, "{:?} {:?}", a, b);
                     prop_assert_eq!(a.alpha, b.alpha);

@@ -1,8 +1,7 @@
 //! Parameter and state validation: every bad value is an `Err` that names its field.
 
-use deconflict::{
-    theorem2_min_separation, Controller, Error, ErrorKind, Params, Saturation, VehicleState,
-};
+use deconflict::bounds::theorem2_min_separation;
+use deconflict::{Controller, Error, ErrorKind, Params, Saturation, VehicleState};
 
 const NON_FINITE: [f64; 3] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
 
@@ -120,22 +119,37 @@ fn boundary_params_are_accepted() {
 #[test]
 fn vehicle_state_is_validated() {
     for bad in NON_FINITE {
-        assert_field(VehicleState::new(bad, 0.0, 0.0, 1.0), "x", "x");
-        assert_field(VehicleState::new(0.0, bad, 0.0, 1.0), "y", "y");
-        assert_field(VehicleState::new(0.0, 0.0, bad, 1.0), "heading", "heading");
-        assert_field(VehicleState::new(0.0, 0.0, 0.0, bad), "speed", "speed");
+        assert_field(VehicleState::at(bad, 0.0).validate(), "x", "x");
+        assert_field(VehicleState::at(0.0, bad).validate(), "y", "y");
+        assert_field(
+            VehicleState::at(0.0, 0.0).with_heading(bad).validate(),
+            "heading",
+            "heading",
+        );
+        assert_field(
+            VehicleState::at(0.0, 0.0).with_speed(bad).validate(),
+            "speed",
+            "speed",
+        );
     }
     assert_field(
-        VehicleState::new(0.0, 0.0, 0.0, -1e-300),
+        VehicleState::at(0.0, 0.0).with_speed(-1e-300).validate(),
         "speed",
         "speed < 0",
     );
     assert!(
-        VehicleState::new(0.0, 0.0, 0.0, 0.0).is_ok(),
+        VehicleState::at(0.0, 0.0)
+            .with_speed(0.0)
+            .validate()
+            .is_ok(),
         "v = 0: a static obstacle"
     );
     assert!(
-        VehicleState::new(-1e300, 1e300, 1e300, 1e300).is_ok(),
+        VehicleState::at(-1e300, 1e300)
+            .with_heading(1e300)
+            .with_speed(1e300)
+            .validate()
+            .is_ok(),
         "any finite value"
     );
 }

@@ -1,0 +1,778 @@
+//! The one integration-test binary of the CLI crate: drives the real `deconflict` binary.
+//!
+//! Every test works in its own temporary directory; none depends on the current directory.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use tempfile::TempDir;
+
+const HEADER: &str = "t,id,x,y,heading,u,u_desired,gamma_plus,gamma_minus,in_conflict";
+
+fn deconflict(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_deconflict"))
+        .args(args)
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn scenarios_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios")
+}
+
+fn scenario(name: &str) -> String {
+    scenarios_dir().join(name).to_string_lossy().into_owned()
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("utf-8 temp path")
+}
+
+fn assert_success(o: &Output) {
+    assert!(
+        o.status.success(),
+        "exit {:?}\nstdout:\n{}\nstderr:\n{}",
+        o.status,
+        stdout(o),
+        stderr(o)
+    );
+}
+
+mod run {
+    use super::*;
+
+    fn check_outputs(dir: &Path, figures: bool) {
+        let csv = fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+        let mut lines = csv.lines();
+        assert_eq!(lines.next(), Some(HEADER));
+        let first = lines.next().expect("at least one row");
+        let cols: Vec<&str> = first.split(',').collect();
+        assert_eq!(cols.len(), 10, "{first}");
+        assert_eq!(cols[0], "0");
+        assert!(cols[9] == "true" || cols[9] == "false", "{first}");
+
+        let json: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(dir.join("metrics.json")).unwrap()).unwrap();
+        for key in [
+            "min_separation",
+            "collisions",
+            "first_conflict_free_time",
+            "relapses",
+            "vehicles",
+            "steps",
+            "dt",
+            "duration",
+            "policy",
+            "n",
+        ] {
+            assert!(json.get(key).is_some(), "metrics.json lacks {key}");
+        }
+        let n = json["n"].as_u64().unwrap() as usize;
+        assert_eq!(json["vehicles"].as_array().unwrap().len(), n);
+        let steps = json["steps"].as_u64().unwrap() as usize;
+        assert_eq!(csv.lines().count(), 1 + n * (steps + 1));
+        for f in [
+            "trajectories.svg",
+            "trajectories.png",
+            "controls.svg",
+            "controls.png",
+        ] {
+            assert_eq!(dir.join(f).exists(), figures, "{f}");
+        }
+        let leftovers: Vec<_> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".tmp"))
+            .collect();
+        assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+    }
+
+    #[test]
+    fn every_scenario_file_runs_and_writes_all_outputs() {
+        let tmp = TempDir::new().unwrap();
+        let mut files: Vec<PathBuf> = fs::read_dir(scenarios_dir())
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+        files.sort();
+        assert!(files.len() >= 2, "no scenarios found");
+        for file in files {
+            let out = tmp.path().join(file.file_stem().unwrap());
+            let o = deconflict(&["run", s(&file), "--out", s(&out)]);
+            assert_success(&o);
+            assert!(stdout(&o).contains("min separation"), "{}", stdout(&o));
+            check_outputs(&out, true);
+        }
+    }
+
+    #[test]
+    fn record_every_thins_the_csv_but_not_the_metrics() {
+        let tmp = TempDir::new().unwrap();
+        let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+        let file = scenario("paper_symmetric.toml");
+        assert_success(&deconflict(&["run", &file, "--out", s(&a), "--no-plots"]));
+        assert_success(&deconflict(&[
+            "run",
+            &file,
+            "--out",
+            s(&b),
+            "--no-plots",
+            "--record-every",
+            "10",
+        ]));
+        let rows = |d: &Path| {
+            fs::read_to_string(d.join("trajectory.csv"))
+                .unwrap()
+                .lines()
+                .count()
+        };
+        assert_eq!(rows(&a), 1 + 6 * 2001);
+        assert_eq!(rows(&b), 1 + 6 * 201);
+        assert_eq!(
+            fs::read(a.join("metrics.json")).unwrap(),
+            fs::read(b.join("metrics.json")).unwrap()
+        );
+        assert!(!b.join("trajectories.png").exists());
+    }
+
+    #[test]
+    fn flags_override_the_scenario() {
+        let tmp = TempDir::new().unwrap();
+        let out = tmp.path().join("o");
+        let o = deconflict(&[
+            "run",
+            &scenario("paper_symmetric.toml"),
+            "--out",
+            s(&out),
+            "--duration",
+            "2",
+            "--dt",
+            "0.02",
+            "--sensing-range",
+            "30",
+            "--dsep",
+            "2.5",
+            "--no-plots",
+        ]);
+        assert_success(&o);
+        let json: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+        assert_eq!(json["steps"], 100);
+        assert_eq!(json["dt"], 0.02);
+        assert_eq!(json["sensing_range"], 30.0);
+        assert_eq!(json["params"]["d_sep"], 2.5);
+    }
+
+    #[test]
+    fn a_snapshot_runs_with_the_paper_defaults() {
+        let tmp = TempDir::new().unwrap();
+        let csv = tmp.path().join("s.csv");
+        fs::write(
+            &csv,
+            "id,x,y,heading,speed,u_desired\n3,0,0,0,1,\n7,10,0,3.141592653589793,1,0.1\n",
+        )
+        .unwrap();
+        let out = tmp.path().join("o");
+        let o = deconflict(&["run", "--initial", s(&csv), "--out", s(&out)]);
+        assert_success(&o);
+        check_outputs(&out, true);
+        let json: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+        assert_eq!(json["duration"], 20.0);
+        assert_eq!(json["dt"], 0.01);
+        assert_eq!(json["params"]["d_sep"], 2.0);
+        assert_eq!(json["params"]["u_max"], 1.0);
+        assert_eq!(json["params"]["epsilon"], 0.1);
+        assert_eq!(json["collisions"], 0);
+        let csv = fs::read_to_string(out.join("trajectory.csv")).unwrap();
+        assert!(csv.lines().nth(2).unwrap().starts_with("0,7,10,0,"));
+    }
+
+    #[test]
+    fn vehicles_starting_at_the_same_point_warn_and_run() {
+        let tmp = TempDir::new().unwrap();
+        let csv = tmp.path().join("same.csv");
+        fs::write(
+            &csv,
+            "id,x,y,heading,speed\n0,1,1,0,1\n1,1,1,3.141592653589793,1\n",
+        )
+        .unwrap();
+        let out = tmp.path().join("o");
+        let o = deconflict(&[
+            "run",
+            "--initial",
+            s(&csv),
+            "--out",
+            s(&out),
+            "--duration",
+            "3",
+        ]);
+        assert_success(&o);
+        let err = stderr(&o);
+        assert!(err.starts_with("warning: "), "{err}");
+        assert!(err.contains("closer than their separation"), "{err}");
+        assert!(out.join("trajectory.csv").exists());
+    }
+
+    #[test]
+    fn figures_are_skipped_for_more_than_200_vehicles() {
+        let tmp = TempDir::new().unwrap();
+        let file = tmp.path().join("big.toml");
+        fs::write(
+            &file,
+            "duration = 0.05\n[desired]\nkind = \"constant\"\n\
+             [[generate]]\nkind = \"density\"\ncount = 201\n",
+        )
+        .unwrap();
+        let out = tmp.path().join("o");
+        let o = deconflict(&["run", s(&file), "--out", s(&out)]);
+        assert_success(&o);
+        assert!(stdout(&o).contains("figures skipped"), "{}", stdout(&o));
+        check_outputs(&out, false);
+    }
+}
+
+mod determinism {
+    use super::*;
+
+    fn run(out: &Path, extra: &[&str]) -> (Vec<u8>, Vec<u8>) {
+        let file = scenario("paper_random.toml");
+        let mut args = vec!["run", &file, "--out", s(out), "--no-plots"];
+        args.extend_from_slice(extra);
+        assert_success(&deconflict(&args));
+        (
+            fs::read(out.join("trajectory.csv")).unwrap(),
+            fs::read(out.join("metrics.json")).unwrap(),
+        )
+    }
+
+    #[test]
+    fn same_input_gives_identical_bytes() {
+        let tmp = TempDir::new().unwrap();
+        let a = run(&tmp.path().join("a"), &[]);
+        let b = run(&tmp.path().join("b"), &[]);
+        assert!(a.0 == b.0, "trajectory.csv differs between two runs");
+        assert!(a.1 == b.1, "metrics.json differs between two runs");
+    }
+
+    #[test]
+    fn thread_count_does_not_change_the_bytes() {
+        let tmp = TempDir::new().unwrap();
+        let one = run(&tmp.path().join("one"), &["--threads", "1"]);
+        let two = run(&tmp.path().join("two"), &["--threads", "2"]);
+        assert!(one.0 == two.0, "trajectory.csv differs: 1 vs 2 threads");
+        assert!(one.1 == two.1, "metrics.json differs: 1 vs 2 threads");
+    }
+
+    #[test]
+    fn thread_count_does_not_change_the_bytes_of_a_parallel_run() {
+        // More vehicles than one work chunk of the world (512), so the steps really are split
+        // across threads.
+        let tmp = TempDir::new().unwrap();
+        let file = tmp.path().join("crowd.toml");
+        fs::write(
+            &file,
+            "duration = 0.5\nsensing_range = 10.0\nseed = 3\n\
+             [[generate]]\nkind = \"density\"\ncount = 1500\n",
+        )
+        .unwrap();
+        let bytes = |threads: &str| {
+            let out = tmp.path().join(threads);
+            let o = deconflict(&["run", s(&file), "--out", s(&out), "--threads", threads]);
+            assert_success(&o);
+            assert!(stdout(&o).contains("figures skipped"));
+            (
+                fs::read(out.join("trajectory.csv")).unwrap(),
+                fs::read(out.join("metrics.json")).unwrap(),
+            )
+        };
+        let (one, two) = (bytes("1"), bytes("2"));
+        assert!(one.0 == two.0, "trajectory.csv differs: 1 vs 2 threads");
+        assert!(one.1 == two.1, "metrics.json differs: 1 vs 2 threads");
+    }
+}
+
+mod bad_input {
+    use super::*;
+
+    /// Runs with `args` (`{out}` replaced by a fresh output path) and checks the contract:
+    /// non-zero exit, one `error:` line naming every `needles` item, no panic, no output.
+    fn rejects(args: &[&str], needles: &[&str]) {
+        let tmp = TempDir::new().unwrap();
+        let out = tmp.path().join("out");
+        let args: Vec<&str> = args
+            .iter()
+            .map(|a| if *a == "{out}" { s(&out) } else { a })
+            .collect();
+        let o = deconflict(&args);
+        let err = stderr(&o);
+        assert!(!o.status.success(), "accepted {args:?}");
+        assert!(err.starts_with("error: "), "{err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "not one line: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        for n in needles {
+            assert!(err.contains(n), "{err:?} does not mention {n:?}");
+        }
+        assert!(!out.exists(), "output written for {args:?}");
+    }
+
+    fn snapshot(dir: &TempDir, name: &str, text: &str) -> String {
+        let p = dir.path().join(name);
+        fs::write(&p, text).unwrap();
+        p.to_string_lossy().into_owned()
+    }
+
+    fn rejects_snapshot(text: &str, needles: &[&str]) {
+        let tmp = TempDir::new().unwrap();
+        let file = snapshot(&tmp, "states.csv", text);
+        let mut with_file = vec!["states.csv"];
+        with_file.extend_from_slice(needles);
+        rejects(&["run", "--initial", &file, "--out", "{out}"], &with_file);
+        rejects(&["bands", &file], &with_file);
+    }
+
+    #[test]
+    fn snapshot_with_nan() {
+        rejects_snapshot(
+            "id,x,y,heading,speed\n0,0,0,0,1\n1,nan,0,3,1\n",
+            &["line 3", "x", "not finite"],
+        );
+    }
+
+    #[test]
+    fn snapshot_with_infinity() {
+        rejects_snapshot(
+            "id,x,y,heading,speed\n0,0,0,0,1\n1,5,0,inf,1\n",
+            &["line 3", "heading", "not finite"],
+        );
+    }
+
+    #[test]
+    fn snapshot_missing_a_column() {
+        rejects_snapshot(
+            "id,x,y,heading\n0,0,0,0\n",
+            &["line 1", "missing column", "speed"],
+        );
+    }
+
+    #[test]
+    fn snapshot_with_an_unknown_column() {
+        rejects_snapshot(
+            "id,x,y,heading,speed,colour\n0,0,0,0,1,red\n",
+            &["line 1", "unknown column", "colour"],
+        );
+    }
+
+    #[test]
+    fn snapshot_with_a_duplicate_id() {
+        rejects_snapshot(
+            "id,x,y,heading,speed\n4,0,0,0,1\n4,5,0,3,1\n",
+            &["line 3", "id", "duplicate"],
+        );
+    }
+
+    fn rejects_scenario(text: &str, needles: &[&str]) {
+        let tmp = TempDir::new().unwrap();
+        let file = snapshot(&tmp, "bad.toml", text);
+        let mut with_file = vec!["bad.toml"];
+        with_file.extend_from_slice(needles);
+        rejects(&["run", &file, "--out", "{out}"], &with_file);
+    }
+
+    const GENERATE: &str = "[[generate]]\nkind = \"head_on\"\nseparation = 4.0\n";
+
+    #[test]
+    fn scenario_with_a_misspelt_key() {
+        rejects_scenario(
+            &format!("duration = 5.0\n[params]\nd_sepp = 2.0\n{GENERATE}"),
+            &["line 3", "d_sepp"],
+        );
+    }
+
+    #[test]
+    fn scenario_with_nan() {
+        rejects_scenario(
+            &format!("duration = nan\n{GENERATE}"),
+            &["line 1", "duration"],
+        );
+    }
+
+    #[test]
+    fn scenario_with_non_positive_d_sep() {
+        rejects_scenario(
+            &format!("[params]\nd_sep = 0.0\n{GENERATE}"),
+            &["line 2", "d_sep"],
+        );
+        rejects_scenario(
+            &format!("[params]\nd_sep = -2.0\n{GENERATE}"),
+            &["line 2", "d_sep"],
+        );
+    }
+
+    #[test]
+    fn scenario_with_non_positive_dt() {
+        rejects_scenario(&format!("dt = 0.0\n{GENERATE}"), &["line 1", "dt"]);
+        rejects_scenario(&format!("dt = -0.01\n{GENERATE}"), &["line 1", "dt"]);
+    }
+
+    #[test]
+    fn missing_files() {
+        rejects(
+            &["run", "no-such-file.toml", "--out", "{out}"],
+            &["no-such-file.toml"],
+        );
+        rejects(
+            &["run", "--initial", "no-such.csv", "--out", "{out}"],
+            &["no-such.csv"],
+        );
+    }
+
+    #[test]
+    fn bad_flags() {
+        let file = scenario("head_on.toml");
+        for (flag, value) in [
+            ("--dt", "nan"),
+            ("--dt", "0"),
+            ("--dt", "-1"),
+            ("--duration", "inf"),
+            ("--duration", "-1"),
+            ("--dsep", "0"),
+            ("--dsep", "-2"),
+            ("--umax", "NaN"),
+            ("--eps", "0"),
+            ("--sensing-range", "0"),
+            ("--threads", "0"),
+            ("--record-every", "0"),
+        ] {
+            rejects(&["run", &file, "--out", "{out}", flag, value], &[flag]);
+        }
+        rejects(&["run", "--out", "{out}"], &["SCENARIO.toml"]);
+    }
+}
+
+mod bands {
+    use super::*;
+
+    fn bands(text: &str) -> Vec<Vec<String>> {
+        let tmp = TempDir::new().unwrap();
+        let file = tmp.path().join("s.csv");
+        fs::write(&file, text).unwrap();
+        let o = deconflict(&["bands", s(&file)]);
+        assert_success(&o);
+        let out = stdout(&o);
+        let mut lines = out.lines();
+        assert_eq!(
+            lines.next(),
+            Some("id,in_conflict,gamma_plus,gamma_minus,u,bands")
+        );
+        lines
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    }
+
+    fn arcs(field: &str) -> Vec<(f64, f64)> {
+        if field.is_empty() {
+            return Vec::new();
+        }
+        field
+            .split(';')
+            .map(|p| {
+                let (lo, hi) = p.split_once(':').expect("lo:hi");
+                (lo.parse().unwrap(), hi.parse().unwrap())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn head_on_band_matches_the_closed_form() {
+        // Two vehicles head-on 10 apart, d_sep 2: the own cone is (−2α, 2α), α = asin(0.2).
+        let rows = bands("id,x,y,heading,speed\n0,0,0,0,1\n1,10,0,3.141592653589793,1\n");
+        assert_eq!(rows.len(), 2);
+        let alpha = 0.2f64.asin();
+        let tau = std::f64::consts::TAU;
+        assert_eq!(rows[0][0], "0");
+        assert_eq!(rows[0][1], "true");
+        let a = arcs(&rows[0][5]);
+        assert_eq!(a.len(), 1, "{:?}", rows[0]);
+        assert!((a[0].0 - (tau - 2.0 * alpha)).abs() < 1e-12, "{a:?}");
+        assert!((a[0].1 - (tau + 2.0 * alpha)).abs() < 1e-12, "{a:?}");
+        // In conflict: γ⁺ = −2α (the turn out of the cone), and F turns at u_max.
+        let gamma_plus: f64 = rows[0][2].parse().unwrap();
+        assert!((gamma_plus + 2.0 * alpha).abs() < 1e-12, "{gamma_plus}");
+        assert_eq!(rows[0][4], "1");
+        // The other vehicle's band is the same cone about its own heading π.
+        let b = arcs(&rows[1][5]);
+        let pi = std::f64::consts::PI;
+        assert!((b[0].0 - (pi - 2.0 * alpha)).abs() < 1e-12, "{b:?}");
+        assert!((b[0].1 - (pi + 2.0 * alpha)).abs() < 1e-12, "{b:?}");
+    }
+
+    #[test]
+    fn vehicles_flying_apart_have_no_bands() {
+        let rows =
+            bands("id,x,y,heading,speed,u_desired\n0,0,0,3.141592653589793,1,0.5\n1,10,0,0,1,\n");
+        for r in &rows {
+            assert_eq!(r.len(), 6, "{r:?}");
+            assert_eq!(r[1], "false");
+            assert_eq!(r[5], "", "{r:?}");
+        }
+        // Unconstrained: u is the desired control (0.5 from the column, 0 without one).
+        assert_eq!(rows[0][4], "0.5");
+        assert_eq!(rows[1][4], "0");
+    }
+
+    #[test]
+    fn sensing_range_hides_distant_vehicles() {
+        let tmp = TempDir::new().unwrap();
+        let file = tmp.path().join("s.csv");
+        fs::write(
+            &file,
+            "id,x,y,heading,speed\n0,0,0,0,1\n1,10,0,3.141592653589793,1\n",
+        )
+        .unwrap();
+        let o = deconflict(&["bands", s(&file), "--sensing-range", "5"]);
+        assert_success(&o);
+        assert!(stdout(&o).lines().skip(1).all(|l| l.ends_with(",")));
+    }
+}
+
+mod reproduce {
+    use super::*;
+
+    #[test]
+    fn writes_every_figure_and_the_report() {
+        let tmp = TempDir::new().unwrap();
+        let out = tmp.path().join("repro");
+        // From another directory: the paper's scenarios are embedded in the binary.
+        let o = Command::new(env!("CARGO_BIN_EXE_deconflict"))
+            .args(["reproduce", "--out", s(&out)])
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        assert_success(&o);
+        for k in 5..=9 {
+            for ext in ["svg", "png"] {
+                let f = out.join(format!("fig{k}.{ext}"));
+                assert!(
+                    fs::metadata(&f).is_ok_and(|m| m.len() > 1000),
+                    "{}",
+                    f.display()
+                );
+            }
+        }
+        let report = fs::read_to_string(out.join("REPORT.md")).unwrap();
+        assert!(
+            report.contains(&format!("deconflict reproduce --out {}", s(&out))),
+            "{report}"
+        );
+        for needle in [
+            "| pass |",
+            "quarter-second",
+            "identical control inputs",
+            "8 seconds",
+            "within one second",
+            "ε/2",
+            "2√3",
+        ] {
+            assert!(report.contains(needle), "REPORT.md lacks {needle:?}");
+        }
+        // Theorem 2's bound for the paper's parameters is exact.
+        let row = report
+            .lines()
+            .find(|l| l.contains("Theorem 2, eq. (40)"))
+            .unwrap();
+        assert!(row.ends_with("| pass |"), "{row}");
+        assert!(stdout(&o).contains("paper claims pass"), "{}", stdout(&o));
+    }
+}
+
+mod bench {
+    use super::*;
+
+    #[test]
+    fn quick_bench_prints_the_table_and_writes_the_documented_json() {
+        let dir = TempDir::new().unwrap();
+        let json = dir.path().join("bench.json");
+        let o = deconflict(&["bench", "--quick", "--json", s(&json)]);
+        assert_success(&o);
+        let out = stdout(&o);
+        assert!(out.contains("ORCA"), "{out}");
+        let v: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(&json).unwrap()).unwrap();
+        let ks: Vec<u64> = v["control"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["k"].as_u64().unwrap())
+            .collect();
+        assert_eq!(ks, [5, 10, 30]);
+        for c in v["control"].as_array().unwrap() {
+            assert!(c["deconflict_ns_per_vehicle"].as_f64().unwrap() > 0.0);
+            assert!(c["orca_ns_per_vehicle"].as_f64().unwrap() > 0.0);
+        }
+        for st in v["step"].as_array().unwrap() {
+            assert!(st["n"].as_u64().unwrap() > 0);
+            assert!(st["threads"].as_u64().unwrap() >= 1);
+            assert!(st["seconds_per_step"].as_f64().unwrap() > 0.0);
+        }
+        assert!(v.get("bytes_per_vehicle").is_some());
+    }
+}
+
+mod scale {
+    use super::*;
+
+    /// The scale scenarios parse and run; the 10⁶-vehicle one is cut to one step here (its
+    /// full second is a command, see docs/performance.md).
+    #[test]
+    fn scale_scenarios_run_with_a_thinned_record() {
+        let tmp = TempDir::new().unwrap();
+        for (name, duration) in [("ten_thousand", "0.05"), ("million", "0.01")] {
+            let file = scenarios_dir().join("scale").join(format!("{name}.toml"));
+            let out = tmp.path().join(name);
+            let o = deconflict(&[
+                "run",
+                s(&file),
+                "--duration",
+                duration,
+                "--record-every",
+                "1000",
+                "--out",
+                s(&out),
+            ]);
+            assert_success(&o);
+            let csv = fs::read_to_string(out.join("trajectory.csv")).unwrap();
+            assert!(csv
+                .starts_with("t,id,x,y,heading,u,u_desired,gamma_plus,gamma_minus,in_conflict\n"));
+            let m: serde_json::Value =
+                serde_json::from_str(&fs::read_to_string(out.join("metrics.json")).unwrap())
+                    .unwrap();
+            assert!(m["n"].as_u64().unwrap() >= 10_000);
+        }
+    }
+}
+
+/// A `deconflict-live` run of a campaign, printed with `--print-scenario` and flown with
+/// `deconflict run`, replays its campaign row (the `[live]` table carries the options).
+#[test]
+fn printed_live_scenarios_replay_their_campaign_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("smoke");
+    assert_success(&deconflict(&[
+        "compare",
+        "--preset",
+        "smoke",
+        "--out",
+        s(&out),
+    ]));
+    let rows = deconflict_eval::read_results(&out.join("results.csv")).unwrap();
+    let live: Vec<_> = rows
+        .iter()
+        .filter(|r| r.method == "deconflict-live")
+        .collect();
+    assert!(live.len() >= 10);
+    // A few runs of different families, among them one with a collision if there is one.
+    let mut picked: Vec<_> = live.iter().step_by(live.len() / 4).copied().collect();
+    picked.extend(live.iter().find(|r| r.collision_pairs > 0).copied());
+    for row in picked {
+        let printed = deconflict(&[
+            "compare",
+            "--preset",
+            "smoke",
+            "--out",
+            s(&out),
+            "--print-scenario",
+            &row.run.to_string(),
+        ]);
+        assert_success(&printed);
+        let text = stdout(&printed);
+        assert!(text.contains("policy = \"deconflict-live\"") && text.contains("[live]"));
+        let file = dir.path().join(format!("run{}.toml", row.run));
+        std::fs::write(&file, text).unwrap();
+        let run_dir = dir.path().join(format!("run{}", row.run));
+        assert_success(&deconflict(&[
+            "run",
+            s(&file),
+            "--out",
+            s(&run_dir),
+            "--no-plots",
+        ]));
+        let json = std::fs::read_to_string(run_dir.join("metrics.json")).unwrap();
+        let metrics: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(metrics["policy"], "deconflict-live");
+        assert_eq!(metrics["live"]["exit"], "shared-sense");
+        assert_eq!(
+            metrics["collision_pair_count"].as_u64(),
+            Some(row.collision_pairs as u64),
+            "run {}",
+            row.run
+        );
+        // Bit for bit: parsed from the file's text with the standard library's exact parser
+        // (serde_json's default float parser may be one ulp off).
+        let key = "\"min_separation\": ";
+        let start = json.find(key).expect("min_separation in metrics.json") + key.len();
+        let text = &json[start..];
+        let end = text.find([',', '\n']).unwrap();
+        let min: f64 = text[..end].trim().parse().unwrap();
+        assert_eq!(
+            Some(min),
+            row.min_separation,
+            "run {}: min separation",
+            row.run
+        );
+    }
+}
+
+/// `--policy` picks the method for a snapshot or overrides a scenario's; `deconflict-live`
+/// then flies its recommended options for the run's u_max and ε (recorded in metrics.json),
+/// and an unknown name is a one-line error that writes nothing.
+#[test]
+fn the_policy_flag_selects_deconflict_live() {
+    let dir = tempfile::tempdir().unwrap();
+    let states = dir.path().join("states.csv");
+    std::fs::write(
+        &states,
+        "id,x,y,heading,speed\n0,0,0,0,1\n1,12,0.5,3.141592653589793,1\n",
+    )
+    .unwrap();
+    let live = |args: &[&str], out: &Path| -> serde_json::Value {
+        let mut all = args.to_vec();
+        all.extend(["--policy", "deconflict-live", "--out", s(out), "--no-plots"]);
+        assert_success(&deconflict(&all));
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap()
+    };
+    let m = live(&["run", "--initial", s(&states)], &dir.path().join("a"));
+    assert_eq!(m["policy"], "deconflict-live");
+    assert_eq!(m["live"]["horizon"].as_f64(), Some(std::f64::consts::TAU));
+    assert_eq!(m["collisions"], 0);
+    // u_max = 2: the horizon follows, 2π/u_max.
+    let file = scenario("head_on.toml");
+    let m = live(&["run", &file, "--umax", "2"], &dir.path().join("b"));
+    assert_eq!(m["live"]["horizon"].as_f64(), Some(std::f64::consts::PI));
+    // The paper's law by default: no "live" record.
+    let out = dir.path().join("c");
+    assert_success(&deconflict(&["run", &file, "--out", s(&out), "--no-plots"]));
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    assert!(m.get("live").is_none());
+    let bad = dir.path().join("d");
+    let o = deconflict(&["run", &file, "--policy", "bogus", "--out", s(&bad)]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("--policy") && stderr(&o).contains("bogus"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!bad.exists());
+}

@@ -1,0 +1,34 @@
+//! # deconflict-eval
+//!
+//! How well the law works, measured: Monte Carlo comparison campaigns of every registered
+//! method on seeded scenario families (`campaign` defines them, `runner` runs them sharded
+//! and resumable, `summary` aggregates them), the paper's claims checked against fresh runs
+//! (`paper`), and the benchmarks behind `deconflict bench`.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod bench;
+mod campaign;
+mod compare;
+mod paper;
+mod summary;
+
+pub use campaign::{
+    circle_radius, Campaign, CampaignFile, CampaignParams, Family, FamilyKind, FamilySpec, Method,
+    MethodKind, RunSpec, VariantSpec, BUILT_IN_METHODS,
+};
+pub use compare::{
+    merge_dirs, read_results, read_timings, results_header, row_line, run_campaign, run_one,
+    timings_markdown, write_summary, CampaignOutcome, Progress, ResultRow, RunOutput, Shard,
+    TimingRow, CAMPAIGN_FILE, RESULTS_FILE, SHARD_FILE, STALL_PROGRESS, STALL_WINDOW, SUMMARY_FILE,
+    TIMINGS_FILE, TIMINGS_SUMMARY_FILE,
+};
+pub use deconflict_baselines::registry;
+pub use paper::{
+    control_release_time, follows_after_sign_change, max_u_spread, paper_claims,
+    quasi_steady_gamma, report_markdown, seed_sweep, sweep_collision_note, Claim, PaperRuns,
+    RunEvidence, SeedRun,
+};
+pub use summary::{
+    quantile, wilson_interval, GroupSummary, SizeSummary, Spread, Summary, DEEP, Z95,
+};

@@ -1,0 +1,5 @@
+//! Integration tests of the evaluation: campaigns against their golden results, sharding,
+//! resuming and merging, and every committed campaign file.
+
+mod compare;
+mod methods;

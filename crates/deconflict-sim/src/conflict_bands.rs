@@ -1,0 +1,202 @@
+//! Conflict bands: the headings that would put a vehicle in conflict, after union — what the
+//! paper's Fig. 9 shades, and what `deconflict bands` prints for a snapshot.
+//!
+//! ```text
+//! united cones (Sec. IV, "all overlapping cones must be united"), as offsets from ψ_i:
+//!     (start, end),  start ∈ [0, 2π), end > start
+//! absolute headings, counter-clockwise from +x:
+//!     lo = wrap_to_tau(ψ_i + start) ∈ [0, 2π),   hi = lo + (end − start)   (hi may pass 2π)
+//! ```
+//! Each vehicle is evaluated with one [`deconflict::Controller::decide`] call on the
+//! snapshot — the same call the simulator makes — so γ±, u and the bands agree with a run.
+//! A snapshot vehicle without a `u_desired` column follows the line along its own heading
+//! (eq. (43)); at its own start that gives u_d = 0, since heading error and cross-track
+//! distance are both 0.
+
+use std::borrow::Borrow;
+
+use deconflict::angle::wrap_to_tau;
+use deconflict::{Controller, Params, Sensed, UnitedArc, VehicleState};
+
+use crate::desired::DesiredController;
+use crate::error::SimError;
+use crate::snapshot::SnapshotRow;
+use crate::world::World;
+
+/// One vehicle's conflicting headings and the control the law computes for it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VehicleBands {
+    /// Vehicle id.
+    pub id: u32,
+    /// The own heading is inside a united cone.
+    pub in_conflict: bool,
+    /// γ⁺, rad (see [`deconflict::reference::gammas_of_arcs`]).
+    pub gamma_plus: f64,
+    /// γ⁻, rad.
+    pub gamma_minus: f64,
+    /// The turn rate the law commands, rad/s.
+    pub u: f64,
+    /// The united conflicting arcs `(lo, hi)` in absolute headings (rad): `lo` in [0, 2π),
+    /// `hi = lo + width` (may exceed 2π), sorted by `lo`. Empty when no heading conflicts.
+    pub bands: Vec<(f64, f64)>,
+}
+
+/// Bands of `own` against `sensed`, with desired turn rate `u_desired`, through `controller`.
+///
+/// Errors are the controller's (a non-finite value, a negative speed, d_sep ≤ 0).
+///
+/// # Runtime
+/// O(k log k) in the number k of sensed vehicles (one control call).
+pub fn bands_of(
+    controller: &mut Controller,
+    id: u32,
+    own: &VehicleState,
+    u_desired: f64,
+    sensed: impl IntoIterator<Item = Sensed>,
+) -> Result<VehicleBands, deconflict::Error> {
+    let sensed: Vec<Sensed> = sensed.into_iter().collect();
+    let decision = controller.decide(own, u_desired, &sensed)?;
+    let bands = absolute(own.heading, controller.united());
+    Ok(VehicleBands {
+        id,
+        in_conflict: decision.in_conflict(),
+        gamma_plus: decision.gammas.gamma_plus,
+        gamma_minus: decision.gammas.gamma_minus,
+        u: decision.u,
+        bands,
+    })
+}
+
+/// Every snapshot vehicle's bands, in file order. All vehicles keep `params.d_sep` from each
+/// other; with `sensing_range = Some(R)` a vehicle senses only those closer than R (strictly,
+/// as in the simulator). Vehicles with a `u_desired` value use it; the others u_d = 0.
+///
+/// # Runtime
+/// O(n² + n k log k) for n vehicles sensing k each (a direct scan; snapshots are small).
+pub fn snapshot_bands(
+    rows: &[SnapshotRow],
+    params: Params,
+    sensing_range: Option<f64>,
+) -> Result<Vec<VehicleBands>, SimError> {
+    check_range(sensing_range)?;
+    let mut controller = Controller::new(params).map_err(|e| SimError::law("params", e))?;
+    rows.iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let own = row.state;
+            let sensed = rows
+                .iter()
+                .enumerate()
+                .filter(|&(j, other)| j != i && senses(&own, &other.state, sensing_range))
+                .map(|(_, other)| Sensed::new(&other.state, params.d_sep));
+            // Path following at its own start: u_d = 0 (+0.0, not −0.0).
+            let u_desired = row.u_desired.unwrap_or(0.0);
+            bands_of(&mut controller, row.id, &own, u_desired, sensed)
+                .map_err(|e| SimError::law(format!("vehicle {}", row.id), e))
+        })
+        .collect()
+}
+
+/// Bands of vehicle `index` of `world` at the world's current time: it senses what it senses
+/// in the run (everyone, or those within the sensing range), keeps each pair's separation
+/// (sum of radii) and uses its desired controller's u_d now.
+///
+/// # Runtime
+/// O(n + k log k): a scan of all vehicles plus one control call.
+pub fn world_bands(world: &World, index: usize) -> Result<VehicleBands, SimError> {
+    let vehicles = world.vehicles();
+    let states = world.states();
+    let vehicle = vehicles.get(index).ok_or_else(|| {
+        SimError::invalid(
+            "index",
+            format!("{index} is not a vehicle index (n = {})", vehicles.len()),
+        )
+    })?;
+    let settings = world.settings();
+    let own = states[index];
+    let u_desired = vehicle.desired.desired(&own, world.time());
+    let range = settings.sensing_range;
+    let sensed = states
+        .iter()
+        .zip(vehicles)
+        .enumerate()
+        .filter(|&(j, (s, _))| j != index && senses(&own, s, range))
+        .map(|(_, (s, v))| Sensed::new(s, vehicle.radius + v.radius));
+    let mut controller =
+        Controller::new(settings.params).map_err(|e| SimError::law("params", e))?;
+    bands_of(&mut controller, vehicle.id, &own, u_desired, sensed)
+        .map_err(|e| SimError::law(format!("vehicle {}", vehicle.id), e))
+}
+
+/// United arcs (offsets from `heading`) as absolute `(lo, hi)`, sorted by `lo`. Generic over
+/// the item so that it takes the controller's united cones by value or by reference.
+fn absolute<A: Borrow<UnitedArc>>(
+    heading: f64,
+    united: impl IntoIterator<Item = A>,
+) -> Vec<(f64, f64)> {
+    let mut bands: Vec<(f64, f64)> = united
+        .into_iter()
+        .map(|a| {
+            let a = a.borrow();
+            let lo = wrap_to_tau(heading + a.start);
+            (lo, lo + (a.end - a.start))
+        })
+        .collect();
+    bands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    bands
+}
+
+fn senses(own: &VehicleState, other: &VehicleState, range: Option<f64>) -> bool {
+    range.is_none_or(|r| (other.position - own.position).length_squared() < r * r)
+}
+
+fn check_range(range: Option<f64>) -> Result<(), SimError> {
+    match range {
+        Some(r) if !(r.is_finite() && r > 0.0) => Err(SimError::invalid(
+            "sensing_range",
+            format!("{r} must be finite and > 0"),
+        )),
+        _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::f64::consts::{PI, TAU};
+
+    fn row(id: u32, x: f64, y: f64, heading: f64) -> SnapshotRow {
+        SnapshotRow {
+            id,
+            state: VehicleState::at(x, y).with_heading(heading),
+            u_desired: None,
+        }
+    }
+
+    #[test]
+    fn head_on_band_matches_closed_form() {
+        let rows = [row(0, 0.0, 0.0, 0.0), row(1, 10.0, 0.0, PI)];
+        let b = snapshot_bands(&rows, Params::default(), None).unwrap();
+        let alpha = (0.2f64).asin();
+        assert!(b[0].in_conflict);
+        assert_eq!(b[0].bands.len(), 1);
+        let (lo, hi) = b[0].bands[0];
+        assert!((lo - (TAU - 2.0 * alpha)).abs() < 1e-12, "{lo}");
+        assert!((hi - (TAU + 2.0 * alpha)).abs() < 1e-12, "{hi}");
+    }
+
+    #[test]
+    fn flying_apart_has_no_bands() {
+        let rows = [row(0, 0.0, 0.0, PI), row(1, 10.0, 0.0, 0.0)];
+        let b = snapshot_bands(&rows, Params::default(), None).unwrap();
+        assert!(b.iter().all(|v| v.bands.is_empty() && !v.in_conflict));
+    }
+
+    #[test]
+    fn out_of_range_vehicles_are_not_sensed() {
+        let rows = [row(0, 0.0, 0.0, 0.0), row(1, 10.0, 0.0, PI)];
+        let b = snapshot_bands(&rows, Params::default(), Some(5.0)).unwrap();
+        assert!(b.iter().all(|v| v.bands.is_empty()));
+        assert!(snapshot_bands(&rows, Params::default(), Some(f64::NAN)).is_err());
+    }
+}

@@ -1,0 +1,10 @@
+//! Integration tests of the simulator: the paper's claims, the theorems as properties of
+//! whole runs, and the determinism contract.
+
+mod allocation;
+mod common;
+mod determinism;
+mod live;
+mod metrics;
+mod paper;
+mod theorems;

@@ -1,0 +1,678 @@
+//! The controller's implementation of cones, union and γ±: headings as unit vectors ordered
+//! by pseudo-angle, without per-pair trigonometry.
+//!
+//! ```text
+//! u± = r̂ cos α ± r̂⊥ sin α,  cos α = √(‖r‖² − d²)/‖r‖, sin α = d/‖r‖   edge rays of Fig. 1
+//! edge of eq. (21) valid  ⇔  u± · e(ψ_j) < 0              (eq. (22), corrected: see cone.rs)
+//! e(ψ±) = −(u±)² · conj(e(ψ_j))                            eq. (21) in complex numbers:
+//!                                                          e(π − ψ_j + 2θ) = −e(θ)² e(−ψ_j)
+//! e(ψ±) = e(ψ_j)                                           eq. (23), edge invalid
+//! ```
+//! Headings are kept as unit vectors relative to the own heading (multiplied by
+//! conj(e(ψ_i))) and ordered by a *pseudo-angle* P: [0, 2π) → [0, 4) — monotone in the angle,
+//! exact at the quarter turns, computed with one division. The union runs on pseudo-angles;
+//! only the two edges that set γ± are turned into radians (two `atan2` per vehicle instead of
+//! an `atan2`, an `asin` and a `sin_cos` per pair). The radian implementation
+//! ([`heading_cone`](crate::heading_cone), [`gammas_of_arcs`](crate::gammas_of_arcs)) stays the
+//! reference; the property tests hold both to Definition 2.
+//!
+//! Each arc is also classified *large* (width ≥ π) or small from its geometry, not from its
+//! pseudo-angles, so that rounding can never turn a sliver into a near-full circle or back:
+//! the pseudo-width of a small arc is < 2 and of a large one ≥ 2 (P(θ + π) = P(θ) + 2), and
+//! the classification only matters far from width π (see `PseudoArc::new`).
+
+use core::f64::consts::{PI, TAU};
+
+use crate::cone::heading_cone;
+use crate::geometry::{HeadingArc, Vec2};
+use crate::sensing::Sensed;
+use crate::state::VehicleState;
+use crate::union::{Gammas, Situation, TaggedArc, Turn, UnitedArc, MERGE_TOLERANCE, TIE_TOLERANCE};
+
+/// Pseudo-angle of a non-zero vector: monotone in its angle, [0, 4), P = k at k quarter
+/// turns (P(θ + π) = P(θ) + 2). Zero maps to 1.
+///
+/// `1 − x/(|x|+|y|)` on the upper half plane and `3 + x/(|x|+|y|)` on the lower one: one
+/// division and one select, no unpredictable branches.
+#[inline]
+pub(crate) fn pseudo_angle(v: Vec2) -> f64 {
+    let s = v.x.abs() + v.y.abs();
+    let t = if s > 0.0 { v.x / s } else { 0.0 };
+    if v.y >= 0.0 {
+        1.0 - t
+    } else {
+        3.0 + t
+    }
+}
+
+/// Counter-clockwise angle of `v` from +x, in [0, 2π).
+#[inline]
+fn ccw(v: Vec2) -> f64 {
+    let a = v.y.atan2(v.x);
+    if a < 0.0 {
+        a + TAU
+    } else {
+        a.abs() // folds −0.0 to 0.0
+    }
+}
+
+/// Clockwise angle from +x to `v`, in [0, 2π).
+#[inline]
+fn cw(v: Vec2) -> f64 {
+    let a = -v.y.atan2(v.x);
+    if a < 0.0 {
+        a + TAU
+    } else {
+        a.abs()
+    }
+}
+
+/// Complex product a·b.
+#[inline]
+fn mul(a: Vec2, b: Vec2) -> Vec2 {
+    Vec2::new(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x)
+}
+
+/// Complex product a·conj(b).
+#[inline]
+fn mul_conj(a: Vec2, b: Vec2) -> Vec2 {
+    Vec2::new(a.x * b.x + a.y * b.y, a.y * b.x - a.x * b.y)
+}
+
+/// One arc of one cone, relative to the own heading: pseudo-angles `start` ∈ [0, 4) and
+/// `end` > `start` (end > 4: the arc contains the own heading), edge vectors, source.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct PseudoArc {
+    pub start: f64,
+    pub end: f64,
+    pub lo: Vec2,
+    pub hi: Vec2,
+    pub start_source: usize,
+    pub end_source: usize,
+}
+
+impl PseudoArc {
+    /// From relative edge vectors and the geometric size class.
+    #[inline]
+    fn new(lo: Vec2, hi: Vec2, large: bool, neighbour: usize) -> Option<Self> {
+        let start = pseudo_angle(lo);
+        let mut end = pseudo_angle(hi);
+        if large {
+            if end <= start {
+                end += 4.0;
+            }
+        } else if end < start {
+            // A small arc that wraps has start − end = 4 − (pseudo-width < 2) > 2; one that
+            // rounding inverted has start − end ≈ 0. The threshold 1 sits far from both, and
+            // from arcs of width ≈ π, whose size class rounding may get wrong.
+            if start - end > 1.0 {
+                end += 4.0;
+            } else {
+                // A sliver whose edges rounding put in the wrong order: no conflicting heading.
+                return None;
+            }
+        } else if end == start {
+            return None;
+        }
+        Some(PseudoArc {
+            start,
+            end,
+            lo,
+            hi,
+            start_source: neighbour,
+            end_source: neighbour,
+        })
+    }
+
+    /// The arc in absolute radians (diagnostics).
+    pub fn absolute(&self, own_heading: f64) -> HeadingArc {
+        let lo = crate::geometry::wrap_to_tau(own_heading + ccw(self.lo));
+        let width = if self.end - self.start >= 4.0 - MERGE_TOLERANCE {
+            TAU
+        } else {
+            let w = ccw(self.hi) - ccw(self.lo);
+            let w = if w <= 0.0 { w + TAU } else { w };
+            if self.end - self.start < 2.0 && w > PI {
+                // Small arc whose edges round to the same direction.
+                0.0
+            } else {
+                w
+            }
+        };
+        HeadingArc { lo, width }
+    }
+
+    /// The arc as radian offsets from the own heading (diagnostics).
+    pub fn united(&self) -> UnitedArc {
+        let start = ccw(self.lo);
+        let width = self.absolute(0.0).width;
+        UnitedArc {
+            start,
+            end: start + width,
+            start_source: self.start_source,
+            end_source: self.end_source,
+        }
+    }
+}
+
+/// The arcs of one control call, with what the γ± scan needs of them kept up to date as
+/// they are pushed: the smallest start, the largest end, the extremes among the arcs that
+/// contain the own heading, and whether any arc is (nearly) a full circle. Keeping these
+/// on the way in saves the union a scan over all arcs.
+#[derive(Clone, Debug)]
+pub(crate) struct Cones {
+    pub arcs: Vec<PseudoArc>,
+    first: Extreme,
+    last: Extreme,
+    inner_lo: Extreme,
+    inner_hi: Extreme,
+    near_full: bool,
+}
+
+impl Default for Cones {
+    fn default() -> Self {
+        Cones {
+            arcs: Vec::new(),
+            first: Extreme::lowest_start(),
+            last: Extreme::highest_end(),
+            inner_lo: Extreme::lowest_start(),
+            inner_hi: Extreme::highest_end(),
+            near_full: false,
+        }
+    }
+}
+
+impl Cones {
+    pub fn clear(&mut self) {
+        self.arcs.clear();
+        self.first = Extreme::lowest_start();
+        self.last = Extreme::highest_end();
+        self.inner_lo = Extreme::lowest_start();
+        self.inner_hi = Extreme::highest_end();
+        self.near_full = false;
+    }
+
+    #[inline(always)]
+    pub fn push(&mut self, a: PseudoArc) {
+        let i = self.arcs.len();
+        self.near_full |= a.end - a.start >= 4.0 - MERGE_TOLERANCE;
+        self.first.take_lower(a.start, i, true);
+        self.last.take_higher(a.end, i, true);
+        let contains = a.end > 4.0;
+        self.inner_lo.take_lower(a.start, i, contains);
+        self.inner_hi.take_higher(a.end, i, contains);
+        self.arcs.push(a);
+    }
+}
+
+/// Pushes the cone arcs of `other` seen from `own` (unit heading vector `own_dir`).
+///
+/// Equal speeds outside d_sep take the trigonometry-free path; every other case (unequal
+/// speeds, static obstacles, inside d_sep, a stopped own vehicle) goes through the radian
+/// reference [`heading_cone`] and converts its arcs.
+#[inline(always)]
+pub(crate) fn push_cone(
+    own: &VehicleState,
+    own_dir: Vec2,
+    other: &Sensed,
+    index: usize,
+    arcs: &mut Cones,
+) -> bool {
+    let r = other.position - own.position;
+    let d = other.d_sep;
+    let dist_sq = r.length_squared();
+    let d_sq = d * d;
+    // Equal speeds: the trigonometry-free path. With q = r·conj(e_j) and L = √(‖r‖² − d²),
+    // the edge rays are u± = r·(L ± i d) (complex numbers), so
+    //   u±·e_j = Re(q·(L ± i d)) = q.x L ∓ q.y d                     (validity, eq. (22))
+    //   e(ψ±)·conj(e(ψ_i)) = −u±²·conj(e_j)·conj(e(ψ_i)) = W·(a ± i b)  (eq. (21), relative)
+    // with W = −r·q·conj(e(ψ_i)), a = ‖r‖² − 2d², b = 2Ld: one square root, no trigonometry.
+    // Vectors are left unnormalised (only directions matter); the bounds on ‖r‖ and v keep
+    // every product far from overflow and underflow.
+    if own.speed == other.speed
+        && own.speed >= 1e-100
+        && dist_sq >= d_sq
+        && dist_sq <= 1e60
+        && d >= 1e-60
+    {
+        let e_j = other.velocity;
+        let q = mul_conj(r, e_j);
+        // No edge valid ⇔ q.x L ≥ |q.y| d ⇔ q.x ≥ 0 and q.x² L² ≥ q.y² d²: about half the
+        // neighbours, decided before the square root so that a mispredicted branch is
+        // resolved early. (At equality rounding may keep a neighbour the test below drops:
+        // both its edges then fall on ψ_j and it gives no arc.)
+        let tangent_sq = (dist_sq - d_sq).max(0.0);
+        if q.x >= 0.0 && q.x * q.x * tangent_sq >= q.y * q.y * d_sq {
+            return false;
+        }
+        let tangent = tangent_sq.sqrt();
+        let (along, across) = (q.x * tangent, q.y * d);
+        let valid_up = along - across < 0.0;
+        let valid_um = along + across < 0.0;
+        let w = -mul_conj(mul(r, q), own_dir);
+        let (a, b) = (dist_sq - 2.0 * d_sq, 2.0 * tangent * d);
+        let (wa, wb) = (w * a, w * b);
+        let at_psi_j = mul_conj(e_j, own_dir);
+        let hi = if valid_up {
+            Vec2::new(wa.x - wb.y, wa.y + wb.x)
+        } else {
+            at_psi_j
+        };
+        let lo = if valid_um {
+            Vec2::new(wa.x + wb.y, wa.y - wb.x)
+        } else {
+            at_psi_j
+        };
+        // Width ≥ π? Both edges valid: 4α ≥ π ⇔ sin α ≥ cos α ⇔ d ≥ L. One edge at ψ_j:
+        // compare the valid ray with the centre −e_j of the reachable half circle,
+        // (−e_j) × u± = −(q.y L ± q.x d).
+        let large = match (valid_up, valid_um) {
+            (true, true) => d >= tangent,
+            (true, false) => q.y * tangent + q.x * d <= 0.0,
+            _ => q.y * tangent - q.x * d >= 0.0,
+        };
+        if let Some(arc) = PseudoArc::new(lo, hi, large, index) {
+            arcs.push(arc);
+        }
+        return dist_sq < d_sq;
+    }
+    push_reference_cone(own, other, index, arcs)
+}
+
+/// The cases `push_cone` leaves to the radian reference, out of line so that the common
+/// case inlines into the caller's loop without this path's stack frame.
+#[cold]
+#[inline(never)]
+fn push_reference_cone(own: &VehicleState, other: &Sensed, index: usize, arcs: &mut Cones) -> bool {
+    let d = other.d_sep;
+    let cone = heading_cone(own, &other.state(), d);
+    for a in cone.arcs() {
+        if a.width >= TAU {
+            arcs.push(PseudoArc {
+                start: 0.0,
+                end: 4.0,
+                lo: Vec2::new(1.0, 0.0),
+                hi: Vec2::new(1.0, 0.0),
+                start_source: index,
+                end_source: index,
+            });
+            continue;
+        }
+        let rel = crate::geometry::wrap_to_tau(a.lo - own.heading);
+        let lo = Vec2::from_angle(rel);
+        let hi = Vec2::from_angle(rel + a.width);
+        if let Some(arc) = PseudoArc::new(lo, hi, a.width >= PI, index) {
+            arcs.push(arc);
+        }
+    }
+    cone.inside_separation
+}
+
+/// Passes of the sort-free conflict search (`exit_gammas`) before it gives up and sorts.
+/// Each pass absorbs every arc touching the growing united arc; two or three passes are
+/// typical, eight bounds the worst case (a long chain of barely overlapping cones) at
+/// O(8k) before the O(k log k) sort.
+const MAX_PASSES: usize = 8;
+
+/// Computes γ± of `cones` by the rules of [`gammas_of_arcs`](crate::gammas_of_arcs).
+///
+/// γ± depend on only two things: the free gap around the own heading or, in conflict, the
+/// united arc containing it and the gaps on both sides of that arc. Neither needs the whole
+/// union in order:
+/// * **Free:** no arc contains the heading; the gap is bounded by the smallest start and
+///   the largest end, whatever the union looks like: O(k), no sort.
+/// * **Conflict:** the united arc containing the heading is grown from the arcs containing
+///   it by absorbing every arc that touches it (within the merge tolerance, as the sorted
+///   sweep of [`unite`] merges), pass after pass until a pass adds nothing (see
+///   `exit_gammas`). The gaps beside it end at the smallest start and the largest end of
+///   the arcs left outside.
+///
+/// The union is built by sorting (into `arcs`, with `keys` as scratch) only in rare cases: a
+/// (nearly) full-circle arc, a gap at the heading narrower than the merge tolerance, or a
+/// chain of arcs that does not close within [`MAX_PASSES`] passes. `outside` is scratch.
+pub(crate) fn pseudo_angle_gammas(
+    cones: &Cones,
+    keys: &mut Vec<u128>,
+    arcs: &mut Vec<PseudoArc>,
+    outside: &mut Vec<u32>,
+) -> Gammas {
+    arcs.clear();
+    let all = &cones.arcs[..];
+    if all.is_empty() {
+        return Gammas {
+            gamma_plus: PI,
+            gamma_minus: PI,
+            situation: Situation::Clear,
+            plus_source: None,
+            minus_source: None,
+        };
+    }
+    if !cones.near_full {
+        if cones.inner_hi.value <= 4.0 {
+            // Free, unless the gap around the heading is narrower than the merge tolerance.
+            if cones.first.value + 4.0 > cones.last.value + MERGE_TOLERANCE {
+                return free_gammas(&all[cones.first.index], &all[cones.last.index]);
+            }
+        } else if let Some(gammas) = exit_gammas(all, cones.inner_lo, cones.inner_hi, outside) {
+            return gammas;
+        }
+    }
+    unite(all, keys, arcs);
+    gammas_of_united(arcs)
+}
+
+/// A running minimum or maximum over arcs and the arc that holds it (first in input order
+/// among equals).
+#[derive(Clone, Copy, Debug)]
+struct Extreme {
+    value: f64,
+    index: usize,
+}
+
+impl Extreme {
+    fn lowest_start() -> Self {
+        Extreme {
+            value: f64::INFINITY,
+            index: 0,
+        }
+    }
+
+    fn highest_end() -> Self {
+        Extreme {
+            value: f64::NEG_INFINITY,
+            index: 0,
+        }
+    }
+
+    #[inline(always)]
+    fn take_lower(&mut self, value: f64, index: usize, eligible: bool) {
+        if eligible & (value < self.value) {
+            self.index = index;
+            self.value = value;
+        }
+    }
+
+    #[inline(always)]
+    fn take_higher(&mut self, value: f64, index: usize, eligible: bool) {
+        if eligible & (value > self.value) {
+            self.index = index;
+            self.value = value;
+        }
+    }
+}
+
+/// γ± in conflict: grows the united arc [lo, hi] (pseudo-angles, lo ∈ [0, 4), hi > 4) from
+/// the arcs containing the heading, then reads the exits and the gaps beside it. `None` if
+/// the arc is still growing after [`MAX_PASSES`] passes (the caller sorts instead).
+///
+/// An arc (s, e) touches [lo, hi] within the merge tolerance as itself when lo ≤ e + tol (its
+/// start s < 4 < hi always is below hi), and one turn on, (s + 4, e + 4), when
+/// s + 4 ≤ hi + tol — the two cases [`unite`] handles by its sweep and by swallowing the
+/// first arcs into the last. The comparisons are written as that sweep writes them. An arc
+/// reaching a turn back, (s − 4, e − 4), would make [lo, hi] a full circle, which the
+/// surrounded test catches through e ≤ hi.
+fn exit_gammas(
+    cones: &[PseudoArc],
+    seed_lo: Extreme,
+    seed_hi: Extreme,
+    outside: &mut Vec<u32>,
+) -> Option<Gammas> {
+    let (mut lo, mut hi) = (seed_lo, seed_hi);
+    // Absorbs arc i if it touches [lo, hi]; arcs once absorbed stay inside (the arc only
+    // grows), so later passes scan only the arcs left `outside`, in input order.
+    let absorb = |lo: &mut Extreme, hi: &mut Extreme, i: usize| {
+        let a = &cones[i];
+        let touches = lo.value <= a.end + MERGE_TOLERANCE;
+        let touches_wrapped = a.start + 4.0 <= hi.value + MERGE_TOLERANCE;
+        lo.take_lower(a.start, i, touches);
+        hi.take_higher(a.end, i, touches);
+        hi.take_higher(a.end + 4.0, i, touches_wrapped);
+        touches | touches_wrapped
+    };
+    outside.clear();
+    outside.extend(0..cones.len() as u32);
+    for _ in 0..MAX_PASSES {
+        let (lo_before, hi_before) = (lo.value, hi.value);
+        // The arcs left outside: the gap beyond the left exit ends at the smallest start,
+        // the gap beyond the right exit at the largest end.
+        let mut beyond_left = Extreme::lowest_start();
+        let mut beyond_right = Extreme::highest_end();
+        let mut kept = 0;
+        for k in 0..outside.len() {
+            let i = outside[k] as usize;
+            if !absorb(&mut lo, &mut hi, i) {
+                outside[kept] = i as u32;
+                kept += 1;
+                beyond_left.take_lower(cones[i].start, i, true);
+                beyond_right.take_higher(cones[i].end, i, true);
+            }
+        }
+        outside.truncate(kept);
+        let full_circle = hi.value - lo.value >= 4.0 - MERGE_TOLERANCE;
+        if full_circle || (lo.value == lo_before && hi.value == hi_before) {
+            let (start, end) = (&cones[lo.index], &cones[hi.index]);
+            // Alone: the gaps beyond its exits end at its own far edges, a turn on.
+            let (next, previous) = if kept == 0 {
+                (start, end)
+            } else {
+                (&cones[beyond_left.index], &cones[beyond_right.index])
+            };
+            return Some(inside_gammas(
+                start, end, lo.value, hi.value, next, previous,
+            ));
+        }
+    }
+    None
+}
+
+/// γ± when no arc contains the heading: the free gap runs from `last`'s end (the most the
+/// vehicle can turn right) to `first`'s start (the most it can turn left).
+fn free_gammas(first: &PseudoArc, last: &PseudoArc) -> Gammas {
+    Gammas {
+        gamma_plus: cw(last.hi),
+        gamma_minus: ccw(first.lo),
+        situation: Situation::Free,
+        plus_source: Some(last.end_source),
+        minus_source: Some(first.start_source),
+    }
+}
+
+/// γ± with the heading inside the united arc from `start`'s clockwise edge (pseudo-angle
+/// `lo` ∈ [0, 4)) to `end`'s counter-clockwise edge (`hi` > 4): surrounded if that is the
+/// whole circle; otherwise the nearer exit, and beyond it the gap up to `next` (after a left
+/// exit) or `previous` (before a right exit).
+fn inside_gammas(
+    start: &PseudoArc,
+    end: &PseudoArc,
+    lo: f64,
+    hi: f64,
+    next: &PseudoArc,
+    previous: &PseudoArc,
+) -> Gammas {
+    if hi - lo >= 4.0 - MERGE_TOLERANCE {
+        return Gammas {
+            gamma_plus: -PI,
+            gamma_minus: PI,
+            situation: Situation::Surrounded,
+            plus_source: Some(end.end_source),
+            minus_source: Some(start.start_source),
+        };
+    }
+    // The nearer exit. A pseudo-angle grows at most as fast as the angle (dP/dθ ∈ [1/2, 1]),
+    // so exits whose pseudo-angles differ by more than CLEAR_EXIT differ by more than
+    // TIE_TOLERANCE in radians: only near-ties need both in radians.
+    const CLEAR_EXIT: f64 = 1e-8;
+    let left_turn = hi - 4.0;
+    let right_turn = 4.0 - lo; // lo > 0 here: lo = 0 < 4 < hi is a full circle
+    let go_left = if left_turn + CLEAR_EXIT < right_turn {
+        true
+    } else if right_turn + CLEAR_EXIT < left_turn {
+        false
+    } else {
+        ccw(end.hi) <= cw(start.lo) + TIE_TOLERANCE
+    };
+    if go_left {
+        Gammas {
+            gamma_plus: -ccw(end.hi),
+            gamma_minus: ccw(next.lo),
+            situation: Situation::Conflict { exit: Turn::Left },
+            plus_source: Some(end.end_source),
+            minus_source: Some(next.start_source),
+        }
+    } else {
+        Gammas {
+            gamma_plus: cw(previous.hi),
+            gamma_minus: -cw(start.lo),
+            situation: Situation::Conflict { exit: Turn::Right },
+            plus_source: Some(previous.end_source),
+            minus_source: Some(start.start_source),
+        }
+    }
+}
+
+/// Unites `cones` into disjoint `arcs` in increasing start (the one containing the own
+/// heading, if any, last). `keys` is scratch space.
+///
+/// The arcs are ordered by sorting integer keys (start's bits, then position in `cones`):
+/// starts are non-negative, so their IEEE bits order like the values, and integer keys sort
+/// several times faster than the 56-byte arcs with a float comparator. Ties in start keep
+/// the input order, i.e. sensed-vehicle order, as the reference's tie-break by source does.
+pub(crate) fn unite(cones: &[PseudoArc], keys: &mut Vec<u128>, arcs: &mut Vec<PseudoArc>) {
+    arcs.clear();
+    keys.clear();
+    keys.extend(
+        cones
+            .iter()
+            .enumerate()
+            .map(|(i, a)| (u128::from(a.start.to_bits()) << 64) | i as u128),
+    );
+    keys.sort_unstable();
+    for &key in keys.iter() {
+        let arc = cones[key as u64 as usize];
+        match arcs.last_mut() {
+            Some(last) if arc.start <= last.end + MERGE_TOLERANCE => {
+                if arc.end > last.end {
+                    last.end = arc.end;
+                    last.hi = arc.hi;
+                    last.end_source = arc.end_source;
+                }
+            }
+            _ => arcs.push(arc),
+        }
+    }
+    let mut swallowed = 0;
+    while swallowed + 1 < arcs.len() {
+        let first = arcs[swallowed];
+        let last = arcs.len() - 1;
+        if first.start + 4.0 > arcs[last].end + MERGE_TOLERANCE {
+            break;
+        }
+        if first.end + 4.0 > arcs[last].end {
+            arcs[last].end = first.end + 4.0;
+            arcs[last].hi = first.hi;
+            arcs[last].end_source = first.end_source;
+        }
+        swallowed += 1;
+    }
+    arcs.drain(..swallowed);
+}
+
+/// γ± from united arcs (non-empty), by the rules of [`gammas_of_arcs`](crate::gammas_of_arcs).
+fn gammas_of_united(arcs: &[PseudoArc]) -> Gammas {
+    let (first, last) = (&arcs[0], &arcs[arcs.len() - 1]);
+    if last.end <= 4.0 && last.end - last.start < 4.0 - MERGE_TOLERANCE {
+        return free_gammas(first, last);
+    }
+    // The arc containing the heading is last; the one before it ends the gap beyond its
+    // right exit, the first starts the gap beyond its left exit (itself, if alone).
+    let (next, previous) = if arcs.len() == 1 {
+        (last, last)
+    } else {
+        (first, &arcs[arcs.len() - 2])
+    };
+    inside_gammas(last, last, last.start, last.end, next, previous)
+}
+
+/// Tags a fast arc in absolute radians (diagnostics).
+pub(crate) fn tagged(arc: &PseudoArc, own_heading: f64) -> TaggedArc {
+    TaggedArc {
+        arc: arc.absolute(own_heading),
+        neighbour: arc.start_source,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// An arc from a start pseudo-angle and a pseudo-width, with edge vectors of those
+    /// pseudo-angles (so that γ± read from the vectors match the pseudo-angles' order).
+    fn arc(start: f64, width: f64, neighbour: usize) -> PseudoArc {
+        let vector = |p: f64| {
+            let p = p.rem_euclid(4.0);
+            // Inverse of pseudo_angle on the unit-ℓ1 diamond.
+            if p <= 2.0 {
+                Vec2::new(1.0 - p, 1.0 - (1.0 - p).abs())
+            } else {
+                Vec2::new(p - 3.0, -(1.0 - (p - 3.0).abs()))
+            }
+        };
+        PseudoArc {
+            start,
+            end: start + width,
+            lo: vector(start),
+            hi: vector(start + width),
+            start_source: neighbour,
+            end_source: neighbour,
+        }
+    }
+
+    /// Starts and pseudo-widths; a third of the arcs start exactly where an earlier one
+    /// ends (touching arcs, which the sweep merges), some are slivers, some near-full.
+    fn arcs() -> impl Strategy<Value = Vec<PseudoArc>> {
+        let one = (
+            0.0..4.0f64,
+            prop_oneof![3 => 1e-9..1.5f64, 1 => 1.5..3.9f64, 1 => 1e-15..1e-9f64],
+            0..3usize,
+        );
+        prop::collection::vec(one, 1..40).prop_map(|raw| {
+            let mut out: Vec<PseudoArc> = Vec::with_capacity(raw.len());
+            for (i, (start, width, touch)) in raw.into_iter().enumerate() {
+                let start = match (touch, out.last()) {
+                    (0, Some(prev)) => prev.end.rem_euclid(4.0),
+                    _ => start,
+                };
+                out.push(arc(start, width, i));
+            }
+            out
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig {
+            cases: 4096,
+            failure_persistence: None,
+            rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha,
+            ..ProptestConfig::default()
+        })]
+
+        /// The sort-free γ± equal those read from the sorted union, bit for bit: the same
+        /// case and the same edge vectors (ties in edge pseudo-angle aside, which these
+        /// inputs do not produce except by exact touching).
+        #[test]
+        fn sort_free_gammas_equal_the_sorted_union(cones in arcs()) {
+            let (mut keys, mut united) = (Vec::new(), Vec::new());
+            let mut set = Cones::default();
+            for &a in &cones {
+                set.push(a);
+            }
+            let fast = pseudo_angle_gammas(&set, &mut keys, &mut united, &mut Vec::new());
+            unite(&cones, &mut keys, &mut united);
+            let sorted = gammas_of_united(&united);
+            prop_assert_eq!(fast.situation, sorted.situation, "{:?}\n{:?}", fast, sorted);
+            prop_assert_eq!(fast.gamma_plus, sorted.gamma_plus, "{:?}\n{:?}", fast, sorted);
+            prop_assert_eq!(fast.gamma_minus, sorted.gamma_minus, "{:?}\n{:?}", fast, sorted);
+        }
+    }
+}
