@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use clap::builder::RangedU64ValueParser;
 use clap::{ArgGroup, Args, Parser, Subcommand};
+use deconflict_eval::Shard;
 
 const ABOUT: &str = "Decentralized reactive collision avoidance for unicycle vehicles \
 (Lalish, Morgansen & Tsukamaki, ACC 2008): simulate scenarios, inspect collision cones, \
@@ -52,8 +53,8 @@ pub enum Command {
     #[command(after_help = BENCH_AFTER_HELP)]
     Bench(BenchArgs),
     /// Monte Carlo comparison: the paper's law, deconflict-live, ORCA, a CBF filter, heading bands, none
-    #[command(after_help = crate::compare::COMPARE_AFTER_HELP)]
-    Compare(crate::compare::CompareArgs),
+    #[command(after_help = COMPARE_AFTER_HELP)]
+    Compare(CompareArgs),
 }
 
 const BENCH_AFTER_HELP: &str = "\
@@ -278,4 +279,58 @@ mod tests {
         assert_eq!(non_negative("0"), Ok(0.0));
         assert!(number("x").is_err());
     }
+}
+
+/// Details for `deconflict compare --help`.
+pub const COMPARE_AFTER_HELP: &str = "\
+Runs every (method, family, n, seed) of a campaign (TOML; see docs/comparison.md and
+campaigns/*.toml) on all cores and writes into DIR:
+  results.csv    one row per finished run, in run order, byte-deterministic
+  timings.csv    wall-clock seconds per run and ns per control call (machine-dependent)
+  timings.md     median ns per control call by n and method (machine-dependent)
+  summary.md     per method x family: failures, Wilson 95% interval of the collision rate,
+                 medians and tails of min separation, time to conflict-free, extra path,
+                 effort, chattering; stalled (deadlock/livelock) runs; CBF solver failures
+  min_separation, collisions_vs_n, extra_path_vs_n, chattering_vs_n (.svg, .png)
+  campaign.toml, shard.txt   what DIR holds (checked when resuming)
+
+Interrupted? Run the same command again: finished runs are skipped.
+Several machines: `--shard 1/2` on one, `--shard 2/2` on the other (each into its own DIR),
+then `deconflict compare --merge DIR1 DIR2 --out DIR` (rows sorted by run: the same bytes as
+an unsharded campaign).";
+
+/// Arguments of `deconflict compare`.
+#[derive(Debug, Args)]
+#[command(group(ArgGroup::new("campaign").required(true).args(["config", "preset", "merge"])))]
+pub struct CompareArgs {
+    /// Campaign file (TOML)
+    #[arg(value_name = "CONFIG.toml")]
+    pub config: Option<PathBuf>,
+
+    /// A built-in campaign: `smoke` (under a minute) or `full` (the published comparison)
+    #[arg(long, value_name = "NAME", value_parser = ["smoke", "full"], conflicts_with = "config")]
+    pub preset: Option<String>,
+
+    /// Merge the results of these campaign directories (e.g. shards) into --out
+    #[arg(long, value_name = "DIR", num_args = 1.., conflicts_with_all = ["config", "preset", "shard"])]
+    pub merge: Vec<PathBuf>,
+
+    /// Output directory (created if missing; an existing one is resumed)
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+
+    /// Run only shard i of n: the runs whose index is i-1 modulo n
+    #[arg(long, value_name = "i/n")]
+    pub shard: Option<Shard>,
+
+    /// Print the scenario file of run RUN (as `deconflict run` reads it) and exit
+    #[arg(long, value_name = "RUN")]
+    pub print_scenario: Option<usize>,
+
+    /// Do not draw the figures
+    #[arg(long)]
+    pub no_plots: bool,
+
+    #[command(flatten)]
+    pub threads: ThreadArgs,
 }

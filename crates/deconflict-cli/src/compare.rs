@@ -6,69 +6,14 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use clap::{ArgGroup, Args};
 use deconflict_eval::{
-    merge_dirs, run_campaign, write_summary, Campaign, Progress, Shard, Summary, RESULTS_FILE,
+    merge_dirs, run_campaign, write_summary, Campaign, Progress, Summary, RESULTS_FILE,
     SUMMARY_FILE, TIMINGS_SUMMARY_FILE,
 };
-use deconflict_plot::{draw_panels, Panel, PanelsFigure, Series, SeriesPoint, SeriesStyle};
+use deconflict_plot::{render_panels, Panel, PanelsFigure, Series, SeriesPoint, SeriesStyle};
 
-use crate::cli::ThreadArgs;
+use crate::cli::CompareArgs;
 use crate::{one_line, print_out, thread_pool};
-
-/// Details for `deconflict compare --help`.
-pub const COMPARE_AFTER_HELP: &str = "\
-Runs every (method, family, n, seed) of a campaign (TOML; see docs/comparison.md and
-campaigns/*.toml) on all cores and writes into DIR:
-  results.csv    one row per finished run, in run order, byte-deterministic
-  timings.csv    wall-clock seconds per run and ns per control call (machine-dependent)
-  timings.md     median ns per control call by n and method (machine-dependent)
-  summary.md     per method x family: failures, Wilson 95% interval of the collision rate,
-                 medians and tails of min separation, time to conflict-free, extra path,
-                 effort, chattering; stalled (deadlock/livelock) runs; CBF solver failures
-  min_separation, collisions_vs_n, extra_path_vs_n, chattering_vs_n (.svg, .png)
-  campaign.toml, shard.txt   what DIR holds (checked when resuming)
-
-Interrupted? Run the same command again: finished runs are skipped.
-Several machines: `--shard 1/2` on one, `--shard 2/2` on the other (each into its own DIR),
-then `deconflict compare --merge DIR1 DIR2 --out DIR` (rows sorted by run: the same bytes as
-an unsharded campaign).";
-
-/// Arguments of `deconflict compare`.
-#[derive(Debug, Args)]
-#[command(group(ArgGroup::new("campaign").required(true).args(["config", "preset", "merge"])))]
-pub struct CompareArgs {
-    /// Campaign file (TOML)
-    #[arg(value_name = "CONFIG.toml")]
-    pub config: Option<PathBuf>,
-
-    /// A built-in campaign: `smoke` (under a minute) or `full` (the published comparison)
-    #[arg(long, value_name = "NAME", value_parser = ["smoke", "full"], conflicts_with = "config")]
-    pub preset: Option<String>,
-
-    /// Merge the results of these campaign directories (e.g. shards) into --out
-    #[arg(long, value_name = "DIR", num_args = 1.., conflicts_with_all = ["config", "preset", "shard"])]
-    pub merge: Vec<PathBuf>,
-
-    /// Output directory (created if missing; an existing one is resumed)
-    #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
-
-    /// Run only shard i of n: the runs whose index is i-1 modulo n
-    #[arg(long, value_name = "i/n")]
-    pub shard: Option<Shard>,
-
-    /// Print the scenario file of run RUN (as `deconflict run` reads it) and exit
-    #[arg(long, value_name = "RUN")]
-    pub print_scenario: Option<usize>,
-
-    /// Do not draw the figures
-    #[arg(long)]
-    pub no_plots: bool,
-
-    #[command(flatten)]
-    pub threads: ThreadArgs,
-}
 
 fn sim_err(e: deconflict_sim::SimError) -> anyhow::Error {
     anyhow::anyhow!("{}", one_line(&e.to_string()))
@@ -210,17 +155,17 @@ fn figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>> {
             return Ok::<(), anyhow::Error>(());
         }
         let path = dir.join(stem);
-        draw_panels(
-            &PanelsFigure {
-                title,
-                series_labels: labels,
-                panels: &panels,
-                error_bar_label: bar,
-                reference_label: reference,
-            },
-            &path,
-        )
+        let figure = render_panels(&PanelsFigure {
+            title,
+            series_labels: labels,
+            panels: &panels,
+            error_bar_label: bar,
+            reference_label: reference,
+        })
         .with_context(|| format!("{}: cannot draw", path.display()))?;
+        for (ext, bytes) in [("svg", figure.svg.as_bytes()), ("png", &figure.png[..])] {
+            deconflict_sim::write_whole(&dir.join(format!("{stem}.{ext}")), bytes)?;
+        }
         written.push(dir.join(format!("{stem}.png")));
         written.push(dir.join(format!("{stem}.svg")));
         Ok(())

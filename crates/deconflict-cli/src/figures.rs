@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use deconflict_plot::{
-    draw_bands, draw_controls, draw_trajectories, BandsFigure, ControlsFigure, Track,
+    render_bands, render_controls, render_trajectories, BandsFigure, ControlsFigure, Track,
     TrajectoryFigure,
 };
 use deconflict_sim::{DesiredController, Recording, World};
@@ -64,7 +64,7 @@ pub fn trajectories(
         circle_radius,
         circle_every: CIRCLE_EVERY,
     };
-    draw_trajectories(&fig, &out.join(stem))?;
+    out.figure(stem, &render_trajectories(&fig)?)?;
     Ok(written(out, stem))
 }
 
@@ -83,7 +83,7 @@ pub fn controls(
         tracks,
         u_max,
     };
-    draw_controls(&fig, &out.join(stem))?;
+    out.figure(stem, &render_controls(&fig)?)?;
     Ok(written(out, stem))
 }
 
@@ -102,7 +102,7 @@ pub fn bands(
         heading,
         bands,
     };
-    draw_bands(&fig, &out.join(stem))?;
+    out.figure(stem, &render_bands(&fig)?)?;
     Ok(written(out, stem))
 }
 

@@ -5,8 +5,8 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use deconflict::{Controller, Params, Vec2};
-use deconflict_eval::bench::{neighbour_lists, scale_scenario};
 use deconflict_baselines::Orca;
+use deconflict_eval::bench::{neighbour_lists, scale_scenario};
 use deconflict_sim::{Grid, SplitMix64};
 
 fn control(c: &mut Criterion) {

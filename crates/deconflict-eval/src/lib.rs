@@ -11,6 +11,7 @@ pub mod bench;
 mod campaign;
 mod compare;
 mod paper;
+mod results;
 mod summary;
 
 pub use campaign::{
@@ -19,8 +20,8 @@ pub use campaign::{
 };
 pub use compare::{
     merge_dirs, read_results, read_timings, results_header, row_line, run_campaign, run_one,
-    timings_markdown, write_summary, CampaignOutcome, Progress, ResultRow, RunOutput, Shard,
-    TimingRow, CAMPAIGN_FILE, RESULTS_FILE, SHARD_FILE, STALL_PROGRESS, STALL_WINDOW, SUMMARY_FILE,
+    timings_markdown, write_summary, CampaignOutcome, Progress, RunOutput, Shard, TimingRow,
+    CAMPAIGN_FILE, RESULTS_FILE, SHARD_FILE, STALL_PROGRESS, STALL_WINDOW, SUMMARY_FILE,
     TIMINGS_FILE, TIMINGS_SUMMARY_FILE,
 };
 pub use deconflict_baselines::registry;
@@ -29,6 +30,7 @@ pub use paper::{
     quasi_steady_gamma, report_markdown, seed_sweep, sweep_collision_note, Claim, PaperRuns,
     RunEvidence, SeedRun,
 };
+pub use results::ResultRow;
 pub use summary::{
     quantile, wilson_interval, GroupSummary, SizeSummary, Spread, Summary, DEEP, Z95,
 };

@@ -15,7 +15,7 @@
 use std::fmt::Write as _;
 
 use crate::campaign::Campaign;
-use crate::compare::ResultRow;
+use crate::results::ResultRow;
 
 /// A collision is *deep* when the pair came closer than this fraction of d_sep.
 pub const DEEP: f64 = 0.9;

@@ -1,25 +1,23 @@
 //! Fig. 9 of the paper: one vehicle's conflicting headings over time as shaded bands, with its
 //! own heading drawn as a line, both on `[0, 2π)`.
 
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, TAU};
-use std::ops::Range;
-use std::path::Path;
-
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, TAU};
+use std::ops::Range;
 
 use crate::error::{InputError, PlotError};
 use crate::geom::{arc_pieces, heading_runs, union};
 use crate::legend::{self, Entry, Key};
-use crate::render::{to_files, to_memory, Rendered};
+use crate::render::{to_memory, Rendered};
 use crate::scene::{AreaResult, Scene};
 use crate::style::{chart_builder, mesh, page};
 use crate::validate;
 
 /// Fig. 9 of the paper: one vehicle's conflicting headings over time as shaded bands, with its
-/// heading as a line. See [`draw_bands`].
+/// heading as a line. See [`render_bands`].
 #[derive(Debug, Clone, Copy)]
 pub struct BandsFigure<'a> {
     /// Title above the chart.
@@ -38,8 +36,8 @@ const BAND: RGBColor = RGBColor(246, 180, 170);
 /// The vehicle's own heading.
 const HEADING: RGBColor = RGBColor(0, 0, 0);
 
-/// Draws one vehicle's conflicting headings over time as shaded bands with its heading as a line
-/// (the paper's Fig. 9) to `stem.svg` and `stem.png`.
+/// Renders one vehicle's conflicting headings over time as shaded bands with its heading as a
+/// line (the paper's Fig. 9) as SVG and PNG.
 ///
 /// `t`, `heading` and `bands` must have the same non-zero length, `t` finite and non-decreasing,
 /// `heading` finite. `bands[k]` lists the arcs `(lo, hi)` (rad) of headings in conflict at
@@ -51,15 +49,8 @@ const HEADING: RGBColor = RGBColor(0, 0, 0);
 ///
 /// The heading is wrapped to `[0, 2π)`; where it wraps the line leaves through one edge and
 /// comes back through the other, with no vertical jump drawn.
-pub fn draw_bands(fig: &BandsFigure, stem: &Path) -> Result<(), PlotError> {
-    to_files(fig, stem)
-}
-
-/// Renders the figure [`draw_bands`] draws to memory instead of files: the same SVG and PNG
-/// bytes it would write. The input is checked the same way and gives the same errors, with an
-/// empty `path`.
 pub fn render_bands(fig: &BandsFigure) -> Result<Rendered, PlotError> {
-    to_memory(fig, None)
+    to_memory(fig)
 }
 
 fn validate_fig(fig: &BandsFigure) -> Result<(), InputError> {

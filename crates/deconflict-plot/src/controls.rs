@@ -1,8 +1,6 @@
 //! Fig. 6 / Fig. 8 of the paper: flown turn rate `u` (solid) and desired turn rate `u_d`
 //! (dashed) against time, one colour per vehicle.
 
-use std::path::Path;
-
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -10,13 +8,13 @@ use plotters::prelude::*;
 use crate::error::{InputError, PlotError};
 use crate::geom::clip_y;
 use crate::legend::{self, Entry, Key};
-use crate::render::{to_files, to_memory, Rendered};
+use crate::render::{to_memory, Rendered};
 use crate::scene::{AreaResult, Scene};
 use crate::style::{chart_builder, colour, mesh, page, INK, REFERENCE};
 use crate::track::Track;
 use crate::validate;
 
-/// The paper's Fig. 6 / Fig. 8: turn rates against time. See [`draw_controls`].
+/// The paper's Fig. 6 / Fig. 8: turn rates against time. See [`render_controls`].
 #[derive(Debug, Clone, Copy)]
 pub struct ControlsFigure<'a> {
     /// Title above the chart.
@@ -28,23 +26,16 @@ pub struct ControlsFigure<'a> {
     pub u_max: f64,
 }
 
-/// Draws each vehicle's flown turn rate `u` (solid) and desired turn rate `u_desired` (dashed)
-/// against time (the paper's Fig. 6 and Fig. 8) to `stem.svg` and `stem.png`.
+/// Renders each vehicle's flown turn rate `u` (solid) and desired turn rate `u_desired` (dashed)
+/// against time (the paper's Fig. 6 and Fig. 8) as SVG and PNG.
 ///
 /// Reads each track's `t`, `u`, `u_desired` (equal lengths, at least one sample, all finite, `t`
 /// non-decreasing); `x`, `y`, `heading` and `desired_path` are ignored. The y range is
 /// `[-1.1 u_max, 1.1 u_max]` with thin reference lines at `±u_max`; parts of a curve outside it
 /// (an unsaturated desired control can be large) are cut at the frame, not flattened onto it.
 /// `u_max` must be finite and `> 0`. The x range spans all tracks' times.
-pub fn draw_controls(fig: &ControlsFigure, stem: &Path) -> Result<(), PlotError> {
-    to_files(fig, stem)
-}
-
-/// Renders the figure [`draw_controls`] draws to memory instead of files: the same SVG and PNG
-/// bytes it would write. The input is checked the same way and gives the same errors, with an
-/// empty `path`.
 pub fn render_controls(fig: &ControlsFigure) -> Result<Rendered, PlotError> {
-    to_memory(fig, None)
+    to_memory(fig)
 }
 
 fn validate_fig(fig: &ControlsFigure) -> Result<(), InputError> {

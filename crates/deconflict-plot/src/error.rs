@@ -1,12 +1,8 @@
-use std::fmt;
-use std::path::{Path, PathBuf};
-
-/// Everything that can go wrong while drawing a figure.
+/// Everything that can go wrong while rendering a figure.
 ///
-/// Every message from a `draw_*` function starts with the output path (the stem for input
-/// errors, the file being written for I/O errors), so a caller can print it as is. The
-/// `render_*` functions have no output path: their errors carry an empty `path` and the message
-/// starts with what went wrong. Otherwise both give the same errors for the same figure.
+/// The crate writes no files, so no error names a path: the caller, who chose where the figure
+/// goes, adds that (e.g. as an error context). Each message says what went wrong, e.g.
+/// `invalid figure input: tracks[1].y: has 20 samples but t has 21 (track "vehicle 2")`.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum PlotError {
@@ -15,59 +11,30 @@ pub enum PlotError {
     ///
     /// `field` names the offending field the way it is spelt in Rust, with indices, e.g.
     /// `tracks[2].x` or `bands[17][0]`; `reason` says what is wrong with it.
-    #[error("{}invalid figure input: {field}: {reason}", at(.path))]
+    #[error("invalid figure input: {field}: {reason}")]
     InvalidInput {
-        /// The output stem the figure was meant for (empty for a `render_*` function).
-        path: PathBuf,
         /// The offending field, e.g. `tracks[2].x`.
         field: String,
         /// What is wrong with it.
         reason: String,
     },
     /// The drawing library failed while rendering (this should not happen with validated input).
-    #[error("{}drawing failed: {message}", at(.path))]
+    #[error("drawing the {format} failed: {message}")]
     Draw {
-        /// The file being rendered (empty for a `render_*` function).
-        path: PathBuf,
+        /// The rendering that failed: `"SVG"` or `"PNG"`.
+        format: &'static str,
         /// The drawing library's message.
         message: String,
     },
     /// The rendered bitmap could not be encoded as PNG.
-    #[error("{}PNG encoding failed: {message}", at(.path))]
+    #[error("PNG encoding failed: {message}")]
     Encode {
-        /// The PNG file being encoded (empty for a `render_*` function).
-        path: PathBuf,
         /// The encoder's message.
         message: String,
     },
-    /// Writing an output file (its temporary file, or the rename over the final name) failed.
-    #[error("{}cannot write: {source}", at(.path))]
-    Io {
-        /// The final path of the file that could not be written.
-        path: PathBuf,
-        /// The underlying error.
-        #[source]
-        source: std::io::Error,
-    },
 }
 
-/// The start of a message about `path`: `"path: "`, or nothing for an empty path (rendering to
-/// memory).
-fn at(path: &Path) -> impl fmt::Display + '_ {
-    struct At<'a>(&'a Path);
-    impl fmt::Display for At<'_> {
-        fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-            if self.0.as_os_str().is_empty() {
-                Ok(())
-            } else {
-                write!(f, "{}: ", self.0.display())
-            }
-        }
-    }
-    At(path)
-}
-
-/// A validation failure before the output path is attached.
+/// A validation failure, before it becomes a [`PlotError::InvalidInput`].
 #[derive(Debug)]
 pub(crate) struct InputError {
     pub(crate) field: String,
@@ -81,13 +48,13 @@ impl InputError {
             reason: reason.into(),
         }
     }
+}
 
-    /// The public error for output `stem`, or for rendering to memory (`None`, empty path).
-    pub(crate) fn at(self, stem: Option<&Path>) -> PlotError {
+impl From<InputError> for PlotError {
+    fn from(e: InputError) -> Self {
         PlotError::InvalidInput {
-            path: stem.map(Path::to_path_buf).unwrap_or_default(),
-            field: self.field,
-            reason: self.reason,
+            field: e.field,
+            reason: e.reason,
         }
     }
 }

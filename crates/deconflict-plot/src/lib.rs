@@ -4,26 +4,24 @@
 //! the paper's figures (Lalish, Morgansen & Tsukamaki, ACC 2008, Section V):
 //!
 //! ```text
-//! Fig. 5 / 7  paths in the plane, vehicles as circles of radius d_sep/2   draw_trajectories
-//! Fig. 6 / 8  flown u (solid) and desired u_d (dashed) against t          draw_controls
-//! Fig. 9      one vehicle's conflicting headings as bands, its heading    draw_bands
+//! Fig. 5 / 7  paths in the plane, vehicles as circles of radius d_sep/2   render_trajectories
+//! Fig. 6 / 8  flown u (solid) and desired u_d (dashed) against t          render_controls
+//! Fig. 9      one vehicle's conflicting headings as bands, its heading    render_bands
 //! ```
 //!
-//! Each `draw_*` takes a figure description and an output *stem*, and writes `stem.svg` and
-//! `stem.png` (1000 x 800 pixels; the SVG has the same layout). Input is validated first, so bad
-//! data gives a [`PlotError::InvalidInput`] naming the field and never a panic or a half-drawn
-//! file; each file is written whole (a temporary file in the same directory, then a rename). The
-//! parent directory must exist.
+//! and, for comparisons, [`render_panels`]: a grid of line charts sharing one legend.
 //!
-//! Each `draw_*` has a `render_*` twin (e.g. [`render_trajectories`]) that returns the same two
-//! files in memory as a [`Rendered`] and touches no file system; `draw_*` is `render_*` followed
-//! by the two writes. Both check the input the same way.
+//! Each `render_*` takes a figure description and returns the figure in memory as a
+//! [`Rendered`]: an SVG document and a PNG file (1000 x 800 pixels; the SVG has the same
+//! layout). The crate does no file I/O; the caller writes the two byte strings where it likes
+//! (e.g. `stem.svg` and `stem.png`). Input is validated first, so bad data gives a
+//! [`PlotError::InvalidInput`] naming the field and never a panic or a half-drawn figure.
 //!
 //! Text is drawn with DejaVu Sans, embedded in the crate (no system fonts are needed); the SVG
 //! names the generic `sans-serif` family, so a viewer uses its own sans-serif font.
 //!
-//! ```no_run
-//! use deconflict_plot::{draw_controls, ControlsFigure, Track};
+//! ```
+//! use deconflict_plot::{render_controls, ControlsFigure, Track};
 //!
 //! let t: Vec<f64> = (0..100).map(|k| k as f64 * 0.1).collect();
 //! let track = Track {
@@ -34,7 +32,9 @@
 //!     ..Track::default()
 //! };
 //! let fig = ControlsFigure { title: "Control inputs", tracks: &[track], u_max: 1.0 };
-//! draw_controls(&fig, std::path::Path::new("out/controls")).unwrap(); // out/controls.{svg,png}
+//! let out = render_controls(&fig).unwrap();
+//! assert!(out.svg.contains("<svg"));
+//! assert!(out.png.starts_with(b"\x89PNG\r\n\x1a\n"));
 //! ```
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
@@ -52,13 +52,11 @@ mod track;
 mod trajectories;
 mod validate;
 
-pub use bands::{draw_bands, render_bands, BandsFigure};
-pub use controls::{draw_controls, render_controls, ControlsFigure};
+pub use bands::{render_bands, BandsFigure};
+pub use controls::{render_controls, ControlsFigure};
 pub use error::PlotError;
-pub use panels::{
-    draw_panels, render_panels, Panel, PanelsFigure, Series, SeriesPoint, SeriesStyle,
-};
+pub use panels::{render_panels, Panel, PanelsFigure, Series, SeriesPoint, SeriesStyle};
 pub use render::Rendered;
 pub use style::palette;
 pub use track::Track;
-pub use trajectories::{draw_trajectories, render_trajectories, TrajectoryFigure};
+pub use trajectories::{render_trajectories, TrajectoryFigure};

@@ -2,8 +2,6 @@
 //! sharing one legend, one colour per series across all panels, with optional error bars,
 //! step lines (empirical distribution functions) and a vertical reference line.
 
-use std::path::Path;
-
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -12,7 +10,7 @@ use plotters::prelude::*;
 
 use crate::error::{InputError, PlotError};
 use crate::legend::{self, Entry, Key};
-use crate::render::{to_files, to_memory, Rendered};
+use crate::render::{to_memory, Rendered};
 use crate::scene::{AreaResult, Scene};
 use crate::style::{
     colour, page, AXIS_DESC_SIZE, FONT, GRID_BOLD, GRID_LIGHT, INK, REFERENCE, TICK_SIZE,
@@ -76,7 +74,7 @@ pub struct Panel {
     pub series: Vec<Series>,
 }
 
-/// A grid of panels with one legend. See [`draw_panels`].
+/// A grid of panels with one legend. See [`render_panels`].
 #[derive(Debug, Clone, Copy)]
 pub struct PanelsFigure<'a> {
     /// Title above the grid.
@@ -91,21 +89,14 @@ pub struct PanelsFigure<'a> {
     pub reference_label: &'a str,
 }
 
-/// Draws `fig` to `stem.svg` and `stem.png`: the panels in a grid of ⌈√k⌉ columns, each
-/// with its own axes, one legend naming every series.
+/// Renders `fig` as SVG and PNG: the panels in a grid of ⌈√k⌉ columns, each with its own axes,
+/// one legend naming every series.
 ///
 /// Every number must be finite, error bars ordered, ranges increasing, x > 0 on log axes and
 /// every series index below `series_labels.len()`; otherwise the error names the field (e.g.
 /// `panels[2].series[0].points[5].x`). A panel without points is drawn empty.
-pub fn draw_panels(fig: &PanelsFigure, stem: &Path) -> Result<(), PlotError> {
-    to_files(fig, stem)
-}
-
-/// Renders the figure [`draw_panels`] draws to memory instead of files: the same SVG and PNG
-/// bytes it would write. The input is checked the same way and gives the same errors, with an
-/// empty `path`.
 pub fn render_panels(fig: &PanelsFigure) -> Result<Rendered, PlotError> {
-    to_memory(fig, None)
+    to_memory(fig)
 }
 
 fn validate_fig(fig: &PanelsFigure) -> Result<(), InputError> {

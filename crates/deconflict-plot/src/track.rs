@@ -3,8 +3,8 @@
 /// One vehicle's time series.
 ///
 /// All series are indexed like `t`. Each figure reads only the fields it draws and checks those
-/// (see [`draw_trajectories`](crate::draw_trajectories) and
-/// [`draw_controls`](crate::draw_controls)); the others may be left empty.
+/// (see [`render_trajectories`](crate::render_trajectories) and
+/// [`render_controls`](crate::render_controls)); the others may be left empty.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Track {
     /// Legend text, e.g. `"vehicle 3"`.

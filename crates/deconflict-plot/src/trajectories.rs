@@ -1,8 +1,6 @@
 //! Fig. 5 / Fig. 7 of the paper: vehicle paths in the plane, equal aspect ratio, vehicles drawn
 //! as circles of radius `d_sep / 2` at regular times, desired straight paths dotted.
 
-use std::path::Path;
-
 use plotters::coord::Shift;
 use plotters::element::DottedPathElement;
 use plotters::prelude::*;
@@ -10,13 +8,13 @@ use plotters::prelude::*;
 use crate::error::{InputError, PlotError};
 use crate::geom::{circle, equal_aspect, interp, marker_times, Bbox};
 use crate::legend::{self, Entry, Key};
-use crate::render::{to_files, to_memory, Rendered};
+use crate::render::{to_memory, Rendered};
 use crate::scene::{AreaResult, Scene};
 use crate::style::{chart_builder, colour, lighten, mesh, page, triangle, INK};
 use crate::track::Track;
 use crate::validate;
 
-/// The paper's Fig. 5 / Fig. 7: paths in the plane. See [`draw_trajectories`].
+/// The paper's Fig. 5 / Fig. 7: paths in the plane. See [`render_trajectories`].
 #[derive(Debug, Clone, Copy)]
 pub struct TrajectoryFigure<'a> {
     /// Title above the chart.
@@ -36,8 +34,7 @@ const MAX_CIRCLES_PER_TRACK: f64 = 10_000.0;
 /// Segments of the polygon that draws one circle.
 const CIRCLE_SEGMENTS: usize = 72;
 
-/// Draws the vehicles' paths in the plane (the paper's Fig. 5 and Fig. 7) to `stem.svg` and
-/// `stem.png`.
+/// Renders the vehicles' paths in the plane (the paper's Fig. 5 and Fig. 7) as SVG and PNG.
 ///
 /// Reads each track's `t`, `x`, `y`, `heading` (which must have equal lengths, at least one
 /// sample, all finite, `t` non-decreasing) and `desired_path`; `u` and `u_desired` are ignored.
@@ -48,17 +45,9 @@ const CIRCLE_SEGMENTS: usize = 72;
 ///
 /// `circle_radius` must be finite and `>= 0` (0 draws no circles); `circle_every` must be `> 0`
 /// and may be `f64::INFINITY` (circles at start and end only), and may not ask for more than
-/// 10 000 circles per track. The parent directory of `stem` must exist; files are written whole
-/// (temporary file, then rename).
-pub fn draw_trajectories(fig: &TrajectoryFigure, stem: &Path) -> Result<(), PlotError> {
-    to_files(fig, stem)
-}
-
-/// Renders the figure [`draw_trajectories`] draws to memory instead of files: the same SVG and PNG
-/// bytes it would write. The input is checked the same way and gives the same errors, with an
-/// empty `path`.
+/// 10 000 circles per track.
 pub fn render_trajectories(fig: &TrajectoryFigure) -> Result<Rendered, PlotError> {
-    to_memory(fig, None)
+    to_memory(fig)
 }
 
 fn validate_fig(fig: &TrajectoryFigure) -> Result<(), InputError> {

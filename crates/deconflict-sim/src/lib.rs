@@ -18,11 +18,13 @@ mod integrate;
 mod live_spec;
 mod methods;
 mod metrics;
+mod numbers;
 mod policy;
 mod record;
 mod rng;
 mod scenario;
 mod snapshot;
+mod vehicle;
 mod world;
 
 pub use conflict_bands::{bands_of, snapshot_bands, world_bands, VehicleBands};
@@ -34,6 +36,7 @@ pub use integrate::advance;
 pub use live_spec::{ExitSpec, HorizonSpec, LiveSpec};
 pub use methods::{Method, MethodOptions, Registry, LIVE_LAW, NO_AVOIDANCE, PAPER_LAW};
 pub use metrics::{Collisions, Metrics, MinSeparation, PairObservation, VehicleMetrics};
+pub use numbers::{Count, Finite, NonNegative, Positive};
 pub use policy::{
     command_with_gammas, AsymmetricDeconflict, Avoidance, Command, Deconflict, DeconflictLive,
     NoAvoidance, Scratch,
@@ -42,9 +45,6 @@ pub use record::{
     push_f64, LiveRecord, ParamsRecord, Recording, RunSummary, TrajectoryCsv, VehicleSeries,
 };
 pub use rng::SplitMix64;
-pub use scenario::{
-    load_file, Count, DesiredSpec, Finite, GeneratorSpec, NonNegative, Positive, Scenario,
-    ScenarioFile,
-};
+pub use scenario::{load_file, DesiredSpec, GeneratorSpec, Scenario, ScenarioFile};
 pub use snapshot::{parse_snapshot, read_snapshot, snapshot_vehicles, SnapshotRow};
 pub use world::{Settings, Vehicle, VehicleStep, World, RELATIVE_SPEED_FLOOR};

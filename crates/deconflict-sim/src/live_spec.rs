@@ -5,7 +5,7 @@ use deconflict::{Exit, Live, Params};
 use serde::Deserialize;
 
 use crate::error::SimError;
-use crate::scenario::NonNegative;
+use crate::numbers::NonNegative;
 
 /// Look-ahead as written: seconds (> 0) or the word `"infinite"` (the paper's Definition 2).
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::desired::DesiredController;
-use crate::world::{for_each_chunk, Vehicle, VehicleStep};
+use crate::vehicle::{for_each_chunk, Vehicle, VehicleStep};
 
 /// Which instant is being observed.
 #[derive(Clone, Copy, Debug)]

@@ -20,69 +20,7 @@ use crate::policy::Avoidance;
 use crate::rng::SplitMix64;
 use crate::world::{Settings, Vehicle, World};
 
-/// A finite number (rejects NaN and ±∞ at parse time).
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
-#[serde(try_from = "f64")]
-pub struct Finite(pub f64);
-
-impl TryFrom<f64> for Finite {
-    type Error = String;
-    fn try_from(v: f64) -> Result<Self, String> {
-        if v.is_finite() {
-            Ok(Finite(v))
-        } else {
-            Err(format!("{v} is not a finite number"))
-        }
-    }
-}
-
-/// A finite number > 0.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
-#[serde(try_from = "f64")]
-pub struct Positive(pub f64);
-
-impl TryFrom<f64> for Positive {
-    type Error = String;
-    fn try_from(v: f64) -> Result<Self, String> {
-        if v.is_finite() && v > 0.0 {
-            Ok(Positive(v))
-        } else {
-            Err(format!("{v} must be a finite number > 0"))
-        }
-    }
-}
-
-/// A finite number ≥ 0.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
-#[serde(try_from = "f64")]
-pub struct NonNegative(pub f64);
-
-impl TryFrom<f64> for NonNegative {
-    type Error = String;
-    fn try_from(v: f64) -> Result<Self, String> {
-        if v.is_finite() && v >= 0.0 {
-            Ok(NonNegative(v))
-        } else {
-            Err(format!("{v} must be a finite number >= 0"))
-        }
-    }
-}
-
-/// A vehicle count, 1 ..= 10^7.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
-#[serde(try_from = "i64")]
-pub struct Count(pub usize);
-
-impl TryFrom<i64> for Count {
-    type Error = String;
-    fn try_from(v: i64) -> Result<Self, String> {
-        if (1..=10_000_000).contains(&v) {
-            Ok(Count(v as usize))
-        } else {
-            Err(format!("{v} must be a count between 1 and 10000000"))
-        }
-    }
-}
+use crate::numbers::{Count, Finite, NonNegative, Positive};
 
 /// Controller parameters as written in a file; defaults are the paper's.
 #[derive(Clone, Debug, Deserialize)]

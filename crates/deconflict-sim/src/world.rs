@@ -12,29 +12,14 @@ use rayon::prelude::*;
 
 use std::sync::Mutex;
 
-use crate::desired::{Desired, DesiredController};
+use crate::desired::DesiredController;
 use crate::error::SimError;
 use crate::grid::Grid;
 use crate::integrate::advance;
 use crate::metrics::{observe_item, Accumulator, Metrics, PairObservation, Scan};
 use crate::policy::{command_with_gammas, Avoidance, Command, Deconflict, Scratch};
-
-/// One simulated vehicle.
-#[derive(Debug)]
-pub struct Vehicle {
-    /// Identifier written to output files.
-    pub id: u32,
-    /// Initial state.
-    pub start: VehicleState,
-    /// Its outer-loop controller: a built-in one inline, or yours boxed
-    /// ([`Desired::custom`]).
-    pub desired: Desired,
-    /// `false`: ignores the others and flies its desired control (the paper's "at worst
-    /// zero control input" vehicles, generalised to any u_d).
-    pub cooperative: bool,
-    /// Radius, units: a pair must stay `radius_i + radius_j` apart (d_sep/2 by default).
-    pub radius: f64,
-}
+use crate::vehicle::{for_each_chunk, CHUNK};
+pub use crate::vehicle::{Vehicle, VehicleStep};
 
 /// Simulation settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,26 +32,6 @@ pub struct Settings {
     pub duration: f64,
     /// Sensing range R: `None` = everyone senses everyone (the paper).
     pub sensing_range: Option<f64>,
-}
-
-/// What each vehicle observed and did in the current step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct VehicleStep {
-    /// The command it flies over the step.
-    pub command: Command,
-    /// γ± and conflict of the cone law: the policy's own, or the paper's law's evaluated
-    /// beside a policy without cones (diagnostics for every policy).
-    pub gammas: Gammas,
-    /// Distance to the nearest sensed vehicle (∞ if none).
-    pub nearest: f64,
-    /// Index of that vehicle (`u32::MAX` if none).
-    pub nearest_index: u32,
-    /// In conflict (Definition 2) with at least one sensed vehicle.
-    pub conflicted: bool,
-    /// Number of sensed vehicles with a higher index closer than the pair's separation.
-    pub collisions_above: u32,
-    /// Number of vehicles sensed.
-    pub sensed: u32,
 }
 
 /// A running simulation.
@@ -153,25 +118,6 @@ fn permute(order: &mut [u32], mut swap: impl FnMut(usize, usize)) {
 /// rounding of sin/cos (e.g. headings ψ and ψ + 2π), ~1e-16: Definition 2 taken literally
 /// would call that a conflict with the closest approach some 10¹⁶ s ahead.
 pub const RELATIVE_SPEED_FLOOR: f64 = 1e-12;
-
-/// Vehicles per parallel work item. Each running item borrows a [`Worker`] from the world's
-/// pool and returns it, so buffers stop growing after the first steps (no allocation per
-/// step in steady state), and there are only as many as items ran at once.
-pub(crate) const CHUNK: usize = 512;
-
-/// Calls `f(first, chunk)` on consecutive [`CHUNK`]-sized pieces of `items` (`first`: the
-/// index of the piece's first item), in parallel when there is more than one piece. Each
-/// item's result depends only on the item, so the split never changes the bits.
-pub(crate) fn for_each_chunk<T: Send>(items: &mut [T], f: impl Fn(usize, &mut [T]) + Sync) {
-    if items.len() <= CHUNK {
-        f(0, items);
-    } else {
-        items
-            .par_chunks_mut(CHUNK)
-            .enumerate()
-            .for_each(|(c, chunk)| f(c * CHUNK, chunk));
-    }
-}
 
 /// Reusable buffers of one running work item. Results never depend on which worker an item
 /// gets: every buffer is cleared before use.
@@ -703,8 +649,8 @@ impl World {
     ///
     /// A world with a sensing range and more than 512 vehicles is stored in grid-cell order
     /// of its start positions, so that a vehicle's neighbours sit near it in memory. As
-    /// vehicles fly, that order decays: at 10⁶ vehicles a step costs about a third more once
-    /// they have flown ten cells (`examples/locality`; docs/performance.md, "Long runs"). With this on, [`World::decide`] re-sorts the vehicles
+    /// vehicles fly, that order decays and steps grow slower (measured by `examples/locality`;
+    /// docs/performance.md, "Long runs"). With this on, [`World::decide`] re-sorts the vehicles
     /// (with their metrics) by the cells of their current positions whenever the fastest of
     /// them can have crossed a cell (R / (v_max Δt) steps) since the last sort.
     ///

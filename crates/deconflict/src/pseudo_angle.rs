@@ -534,8 +534,8 @@ fn inside_gammas(
 /// heading, if any, last). `keys` is scratch space.
 ///
 /// The arcs are ordered by sorting integer keys (start's bits, then position in `cones`):
-/// starts are non-negative, so their IEEE bits order like the values, and integer keys sort
-/// several times faster than the 56-byte arcs with a float comparator. Ties in start keep
+/// starts are non-negative, so their IEEE bits order like the values, and sorting 16-byte
+/// integer keys moves far less memory than sorting the arcs with a float comparator. Ties in start keep
 /// the input order, i.e. sensed-vehicle order, as the reference's tie-break by source does.
 pub(crate) fn unite(cones: &[PseudoArc], keys: &mut Vec<u128>, arcs: &mut Vec<PseudoArc>) {
     arcs.clear();

@@ -4,19 +4,16 @@
 //! its content is checked in both formats: the SVG's elements (one path per track in its
 //! palette colour, band rectangles where the data puts them, legend and axis text, coordinates
 //! within the page) and the PNG's pixels (each palette colour inside the plot, background
-//! elsewhere). A blank canvas, a missing track or wrong colours fail these tests. The `draw_*`
-//! functions are checked to write exactly what `render_*` returns; with `$DECONFLICT_PLOT_OUT`
-//! set, the files go there (kept, to look at the pictures) instead of a temporary directory.
-//! Bad input is rejected with an error naming the field, the same from `render_*` and `draw_*`.
+//! elsewhere). A blank canvas, a missing track or wrong colours fail these tests. Bad input is
+//! rejected with an error naming the field.
 
 use std::f64::consts::{PI, TAU};
-use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use deconflict_plot::{
-    draw_bands, draw_controls, draw_panels, draw_trajectories, palette, render_bands,
-    render_controls, render_panels, render_trajectories, BandsFigure, ControlsFigure, Panel,
-    PanelsFigure, PlotError, Rendered, Series, SeriesPoint, SeriesStyle, Track, TrajectoryFigure,
+    palette, render_bands, render_controls, render_panels, render_trajectories, BandsFigure,
+    ControlsFigure, Panel, PanelsFigure, PlotError, Rendered, Series, SeriesPoint, SeriesStyle,
+    Track, TrajectoryFigure,
 };
 
 /// Six vehicles on a circle of radius 8 heading for the centre, as in the paper's Fig. 5. They
@@ -1423,128 +1420,9 @@ mod panels {
     }
 }
 
-/// What is common to all figures: determinism, dependence on the data, files.
+/// What is common to all figures: determinism, dependence on the data, the palette.
 mod outputs {
     use super::*;
-
-    /// Output directory: `$DECONFLICT_PLOT_OUT` (kept) when set, else a fresh temporary
-    /// directory.
-    fn out_dir() -> (Option<tempfile::TempDir>, PathBuf) {
-        match std::env::var_os("DECONFLICT_PLOT_OUT") {
-            Some(d) => {
-                let d = PathBuf::from(d);
-                std::fs::create_dir_all(&d).unwrap();
-                (None, d)
-            }
-            None => {
-                let tmp = tempfile::tempdir().unwrap();
-                let p = tmp.path().to_path_buf();
-                (Some(tmp), p)
-            }
-        }
-    }
-
-    fn with_ext(stem: &Path, ext: &str) -> PathBuf {
-        PathBuf::from(format!("{}.{ext}", stem.display()))
-    }
-
-    /// The files at `stem` hold exactly `want`, and no temporary file is left.
-    fn assert_files(stem: &Path, want: &Rendered) {
-        let svg = std::fs::read_to_string(with_ext(stem, "svg")).expect("SVG written as text");
-        assert!(
-            svg == want.svg,
-            "{}.svg differs from the rendering",
-            stem.display()
-        );
-        let png = std::fs::read(with_ext(stem, "png")).expect("PNG written");
-        assert!(
-            png == want.png,
-            "{}.png differs from the rendering",
-            stem.display()
-        );
-        // Other tests may be writing their own temporary files into a shared
-        // `$DECONFLICT_PLOT_OUT`.
-        let own = stem.file_name().unwrap().to_string_lossy().into_owned();
-        for entry in std::fs::read_dir(stem.parent().unwrap()).unwrap() {
-            let name = entry.unwrap().file_name().to_string_lossy().into_owned();
-            assert!(
-                !(name.ends_with(".tmp") && name.contains(&own)),
-                "temporary file left: {name:?}"
-            );
-        }
-    }
-
-    #[test]
-    fn draw_writes_exactly_what_render_returns() {
-        let (_keep, dir) = out_dir();
-        let traj = TrajectoryFigure {
-            title: "Symmetric 6-vehicle collision avoidance",
-            tracks: six(),
-            circle_radius: 1.0,
-            circle_every: 2.0,
-        };
-        let stem = dir.join("trajectories");
-        draw_trajectories(&traj, &stem).unwrap();
-        assert_files(&stem, &render_trajectories(&traj).unwrap());
-        // Drawing again replaces the files.
-        draw_trajectories(&traj, &stem).unwrap();
-        assert_files(&stem, &render_trajectories(&traj).unwrap());
-
-        let ctl = ControlsFigure {
-            title: "Control input u and desired control u_d",
-            tracks: six(),
-            u_max: 1.0,
-        };
-        let stem = dir.join("controls");
-        draw_controls(&ctl, &stem).unwrap();
-        assert_files(&stem, &render_controls(&ctl).unwrap());
-
-        let data = bands_data(2001);
-        let bands = data.fig("Collision cones seen by the cyan vehicle");
-        let stem = dir.join("bands");
-        draw_bands(&bands, &stem).unwrap();
-        assert_files(&stem, &render_bands(&bands).unwrap());
-
-        let labels = vec!["paper law".to_string()];
-        let panels = [Panel {
-            title: "p".into(),
-            series: vec![Series {
-                points: vec![SeriesPoint {
-                    x: 1.0,
-                    y: 2.0,
-                    y_err: None,
-                }],
-                ..Series::default()
-            }],
-            ..Panel::default()
-        }];
-        let fig = PanelsFigure {
-            title: "panels",
-            series_labels: &labels,
-            panels: &panels,
-            error_bar_label: "",
-            reference_label: "",
-        };
-        let stem = dir.join("panels");
-        draw_panels(&fig, &stem).unwrap();
-        assert_files(&stem, &render_panels(&fig).unwrap());
-    }
-
-    #[test]
-    fn stem_with_a_dot_keeps_it() {
-        let (_keep, dir) = out_dir();
-        let tracks = symmetric_tracks(2, 2.0, 0.1);
-        let fig = ControlsFigure {
-            title: "dots",
-            tracks: &tracks,
-            u_max: 1.0,
-        };
-        let stem = dir.join("fig.6");
-        draw_controls(&fig, &stem).unwrap();
-        assert!(dir.join("fig.6.svg").is_file());
-        assert!(dir.join("fig.6.png").is_file());
-        assert_files(&stem, &render_controls(&fig).unwrap());
-    }
 
     /// `a` and `b` differ in both formats; `a` rendered again is the same.
     fn assert_differ(what: &str, a: impl Fn() -> Rendered, b: Rendered) {
@@ -1649,86 +1527,51 @@ mod validation {
     }
 
     #[test]
-    fn mismatched_lengths_name_the_field_and_write_nothing() {
-        let dir = tempfile::tempdir().unwrap();
-        let stem = dir.path().join("bad");
+    fn mismatched_lengths_name_the_field_and_the_track() {
         let mut tracks = symmetric_tracks(2, 2.0, 0.1);
         tracks[1].y.pop();
-        let e = draw_trajectories(&traj(&tracks), &stem).unwrap_err();
+        let e = render_trajectories(&traj(&tracks)).unwrap_err();
         let msg = e.to_string();
-        assert!(msg.contains("bad"), "message names the path: {msg}");
+        assert!(
+            msg.starts_with("invalid figure input: tracks[1].y: "),
+            "message names the field: {msg}"
+        );
         assert!(msg.contains("vehicle 2"), "message names the track: {msg}");
         assert_eq!(input_field(e), "tracks[1].y");
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
     }
 
-    /// `render` and `draw` reject the figure with the same field and reason; `draw`'s error
-    /// names the stem, `render`'s has no path.
-    fn assert_same_rejection(
-        render: Result<Rendered, PlotError>,
-        draw: Result<(), PlotError>,
-        stem: &Path,
-        field: &str,
-    ) {
-        let (r, d) = (render.unwrap_err(), draw.unwrap_err());
-        let (r_msg, d_msg) = (r.to_string(), d.to_string());
-        match (r, d) {
-            (
-                PlotError::InvalidInput {
-                    path: rp,
-                    field: rf,
-                    reason: rr,
-                },
-                PlotError::InvalidInput {
-                    path: dp,
-                    field: df,
-                    reason: dr,
-                },
-            ) => {
-                assert_eq!((rf.as_str(), rr.as_str()), (df.as_str(), dr.as_str()));
-                assert_eq!(rf, field);
-                assert_eq!(rp, PathBuf::new());
-                assert_eq!(dp, stem);
-                assert_eq!(d_msg, format!("{}: {r_msg}", stem.display()));
-                assert!(r_msg.starts_with("invalid figure input: "), "{r_msg}");
+    /// `render` rejects the figure as invalid input in `field`, and its message is
+    /// `invalid figure input: {field}: {reason}`.
+    fn assert_rejection(render: Result<Rendered, PlotError>, field: &str) {
+        let e = render.unwrap_err();
+        let msg = e.to_string();
+        match e {
+            PlotError::InvalidInput {
+                field: f,
+                reason: r,
+            } => {
+                assert_eq!(f, field);
+                assert!(!r.is_empty(), "no reason given for {f}");
+                assert_eq!(msg, format!("invalid figure input: {f}: {r}"));
             }
-            other => panic!("expected two InvalidInput errors, got {other:?}"),
+            other => panic!("expected InvalidInput, got {other:?}"),
         }
     }
 
     #[test]
-    fn render_and_draw_reject_bad_input_alike() {
-        let dir = tempfile::tempdir().unwrap();
-        let stem = dir.path().join("bad");
+    fn every_figure_rejects_bad_input_naming_the_field() {
         let mut tracks = symmetric_tracks(2, 2.0, 0.1);
         tracks[1].y.pop();
-        let fig = traj(&tracks);
-        assert_same_rejection(
-            render_trajectories(&fig),
-            draw_trajectories(&fig, &stem),
-            &stem,
-            "tracks[1].y",
-        );
+        assert_rejection(render_trajectories(&traj(&tracks)), "tracks[1].y");
         let fig = ControlsFigure {
             title: "c",
             tracks: &tracks,
             u_max: f64::NAN,
         };
-        assert_same_rejection(
-            render_controls(&fig),
-            draw_controls(&fig, &stem),
-            &stem,
-            "u_max",
-        );
+        assert_rejection(render_controls(&fig), "u_max");
         let mut data = bands_data(10);
         data.bands[3] = vec![(0.0, 1.0), (2.0, 1.0)];
-        let fig = data.fig("b");
-        assert_same_rejection(
-            render_bands(&fig),
-            draw_bands(&fig, &stem),
-            &stem,
-            "bands[3][1]",
-        );
+        assert_rejection(render_bands(&data.fig("b")), "bands[3][1]");
         let fig = PanelsFigure {
             title: "p",
             series_labels: &[],
@@ -1736,21 +1579,14 @@ mod validation {
             error_bar_label: "",
             reference_label: "",
         };
-        assert_same_rejection(
-            render_panels(&fig),
-            draw_panels(&fig, &stem),
-            &stem,
-            "series_labels",
-        );
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+        assert_rejection(render_panels(&fig), "series_labels");
     }
 
     #[test]
     fn non_finite_values_are_rejected() {
-        let stem = Path::new("unused");
         let mut tracks = symmetric_tracks(1, 2.0, 0.1);
         tracks[0].x[3] = f64::NAN;
-        let e = draw_trajectories(&traj(&tracks), stem).unwrap_err();
+        let e = render_trajectories(&traj(&tracks)).unwrap_err();
         assert_eq!(input_field(e), "tracks[0].x[3]");
 
         let mut tracks = symmetric_tracks(1, 2.0, 0.1);
@@ -1761,21 +1597,20 @@ mod validation {
             u_max: 1.0,
         };
         assert_eq!(
-            input_field(draw_controls(&fig, stem).unwrap_err()),
+            input_field(render_controls(&fig).unwrap_err()),
             "tracks[0].u_desired[5]"
         );
 
         let mut tracks = symmetric_tracks(1, 2.0, 0.1);
         tracks[0].desired_path = Some([(0.0, 0.0), (f64::NAN, 1.0)]);
-        let e = draw_trajectories(&traj(&tracks), stem).unwrap_err();
+        let e = render_trajectories(&traj(&tracks)).unwrap_err();
         assert_eq!(input_field(e), "tracks[0].desired_path[1]");
     }
 
     #[test]
     fn empty_inputs_are_rejected() {
-        let stem = Path::new("unused");
         assert_eq!(
-            input_field(draw_trajectories(&traj(&[]), stem).unwrap_err()),
+            input_field(render_trajectories(&traj(&[])).unwrap_err()),
             "tracks"
         );
         let tracks = vec![Track {
@@ -1783,7 +1618,7 @@ mod validation {
             ..Track::default()
         }];
         assert_eq!(
-            input_field(draw_trajectories(&traj(&tracks), stem).unwrap_err()),
+            input_field(render_trajectories(&traj(&tracks)).unwrap_err()),
             "tracks[0].t"
         );
         let fig = ControlsFigure {
@@ -1792,7 +1627,7 @@ mod validation {
             u_max: 1.0,
         };
         assert_eq!(
-            input_field(draw_controls(&fig, stem).unwrap_err()),
+            input_field(render_controls(&fig).unwrap_err()),
             "tracks[0].t"
         );
         let fig = BandsFigure {
@@ -1801,7 +1636,7 @@ mod validation {
             heading: &[],
             bands: &[],
         };
-        assert_eq!(input_field(draw_bands(&fig, stem).unwrap_err()), "t");
+        assert_eq!(input_field(render_bands(&fig).unwrap_err()), "t");
         let fig = PanelsFigure {
             title: "p",
             series_labels: &[],
@@ -1816,13 +1651,12 @@ mod validation {
     fn time_going_backwards_is_rejected() {
         let mut tracks = symmetric_tracks(1, 2.0, 0.1);
         tracks[0].t[4] = 0.0;
-        let e = draw_trajectories(&traj(&tracks), Path::new("unused")).unwrap_err();
+        let e = render_trajectories(&traj(&tracks)).unwrap_err();
         assert_eq!(input_field(e), "tracks[0].t[4]");
     }
 
     #[test]
     fn bad_scales_are_rejected() {
-        let stem = Path::new("unused");
         let tracks = symmetric_tracks(1, 2.0, 0.1);
         for (r, every, field) in [
             (-1.0, 1.0, "circle_radius"),
@@ -1837,10 +1671,7 @@ mod validation {
                 circle_radius: r,
                 circle_every: every,
             };
-            assert_eq!(
-                input_field(draw_trajectories(&fig, stem).unwrap_err()),
-                field
-            );
+            assert_eq!(input_field(render_trajectories(&fig).unwrap_err()), field);
         }
         for u_max in [0.0, -1.0, f64::NAN, f64::INFINITY] {
             let fig = ControlsFigure {
@@ -1848,13 +1679,12 @@ mod validation {
                 tracks: &tracks,
                 u_max,
             };
-            assert_eq!(input_field(draw_controls(&fig, stem).unwrap_err()), "u_max");
+            assert_eq!(input_field(render_controls(&fig).unwrap_err()), "u_max");
         }
     }
 
     #[test]
     fn bad_bands_are_rejected() {
-        let stem = Path::new("unused");
         let BandsData {
             t,
             heading,
@@ -1866,14 +1696,14 @@ mod validation {
             heading: &heading[..9],
             bands: &bands,
         };
-        assert_eq!(input_field(draw_bands(&fig, stem).unwrap_err()), "heading");
+        assert_eq!(input_field(render_bands(&fig).unwrap_err()), "heading");
         let fig = BandsFigure {
             title: "b",
             t: &t,
             heading: &heading,
             bands: &bands[..9],
         };
-        assert_eq!(input_field(draw_bands(&fig, stem).unwrap_err()), "bands");
+        assert_eq!(input_field(render_bands(&fig).unwrap_err()), "bands");
         bands[3] = vec![(0.0, 1.0), (2.0, 1.0)];
         let fig = BandsFigure {
             title: "b",
@@ -1881,10 +1711,7 @@ mod validation {
             heading: &heading,
             bands: &bands,
         };
-        assert_eq!(
-            input_field(draw_bands(&fig, stem).unwrap_err()),
-            "bands[3][1]"
-        );
+        assert_eq!(input_field(render_bands(&fig).unwrap_err()), "bands[3][1]");
         bands[3] = vec![(f64::NAN, 1.0)];
         let fig = BandsFigure {
             title: "b",
@@ -1892,19 +1719,6 @@ mod validation {
             heading: &heading,
             bands: &bands,
         };
-        assert_eq!(
-            input_field(draw_bands(&fig, stem).unwrap_err()),
-            "bands[3][0]"
-        );
-    }
-
-    #[test]
-    fn missing_directory_is_an_io_error_naming_the_file() {
-        let dir = tempfile::tempdir().unwrap();
-        let stem = dir.path().join("no/such/dir/fig");
-        let tracks = symmetric_tracks(1, 2.0, 0.1);
-        let e = draw_trajectories(&traj(&tracks), &stem).unwrap_err();
-        assert!(matches!(e, PlotError::Io { .. }), "{e:?}");
-        assert!(e.to_string().contains("no/such/dir/fig.svg"), "{e}");
+        assert_eq!(input_field(render_bands(&fig).unwrap_err()), "bands[3][0]");
     }
 }

@@ -53,7 +53,33 @@ fn limited_sensing_changes_the_run_but_stays_defined() {
         all != short,
         "a 6-unit range should change who reacts to whom"
     );
-    assert!(short.iter().all(|r| f64::from_bits(r[1]).is_finite()));
+    // Who senses whom, against a brute-force scan of every pair at every step: a vehicle
+    // senses exactly the others strictly closer than the range.
+    let mut world = s.world().unwrap();
+    let mut checked = 0;
+    world
+        .run(|w| {
+            let states = w.states();
+            for (i, step) in w.steps().iter().enumerate() {
+                let within = states
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, other)| {
+                        j != i && (other.position - states[i].position).length_squared() < 36.0
+                    })
+                    .count();
+                assert_eq!(
+                    step.sensed as usize,
+                    within,
+                    "vehicle {i} at t = {}",
+                    w.time()
+                );
+                checked += 1;
+            }
+            Ok(())
+        })
+        .unwrap();
+    assert!(checked > 1000, "{checked} vehicle steps checked");
 }
 
 /// 1600 vehicles at Δt = 1 s: the fastest crosses a 10-unit cell in 10 steps, so a
