@@ -61,7 +61,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use deconflict::{Error, Sensed, Sensing, Vec2, VehicleState};
-use deconflict_sim::{Avoidance, Command, Scratch};
+use deconflict_sim::{Avoidance, Scratch, Steer};
 
 /// One linear constraint a u ≤ b on the turn rate.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -304,14 +304,14 @@ impl Avoidance for Cbf {
     }
 
     /// Reads a shared list in place (no copy per vehicle), as the paper's law does.
-    fn command(
+    fn steer(
         &self,
         scratch: &mut Scratch,
         own: &VehicleState,
         u_desired: f64,
         sensing: Sensing<'_>,
         _dt: f64,
-    ) -> Result<Command, Error> {
+    ) -> Result<Steer, Error> {
         let u_max = scratch.params().u_max;
         let buffer = scratch.buffers::<CbfConstraints>();
         let qp = self.filter(
@@ -325,7 +325,7 @@ impl Avoidance for Cbf {
             self.failures.fetch_add(1, Ordering::Relaxed);
         }
         let u_desired = u_desired.clamp(-u_max, u_max);
-        Ok(Command {
+        Ok(Steer {
             u: qp.u,
             u_desired,
             follows_desired: (qp.u - u_desired).abs() <= 1e-12,

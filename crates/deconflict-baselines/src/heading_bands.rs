@@ -21,7 +21,7 @@
 //! O(k log k) at worst.
 
 use deconflict::{Error, Sensing, Situation, Turn, VehicleState};
-use deconflict_sim::{Avoidance, Command, Scratch};
+use deconflict_sim::{Avoidance, Scratch, Steer};
 
 /// Heading bands, turn at u_max to the nearest conflict-free heading (module docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -38,14 +38,14 @@ impl Avoidance for HeadingBands {
     }
 
     /// Reads a shared list in place (no copy per vehicle), as the paper's law does.
-    fn command(
+    fn steer(
         &self,
         scratch: &mut Scratch,
         own: &VehicleState,
         u_desired: f64,
         sensing: Sensing<'_>,
         _dt: f64,
-    ) -> Result<Command, Error> {
+    ) -> Result<Steer, Error> {
         let d = scratch.controller().decide(own, u_desired, sensing)?;
         let u_max = scratch.params().u_max;
         let u_d = u_desired.clamp(-u_max, u_max);
@@ -54,7 +54,7 @@ impl Avoidance for HeadingBands {
             Situation::Conflict { exit: Turn::Right } => -u_max,
             Situation::Clear | Situation::Free => u_d,
         };
-        Ok(Command {
+        Ok(Steer {
             u,
             u_desired: u_d,
             follows_desired: (u - u_d).abs() <= 1e-12,

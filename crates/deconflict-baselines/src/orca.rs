@@ -21,7 +21,7 @@ use std::borrow::Cow;
 
 use deconflict::angle::wrap_to_pi;
 use deconflict::{Error, Sensed, Sensing, Vec2, VehicleState};
-use deconflict_sim::{Avoidance, Command, Scratch};
+use deconflict_sim::{Avoidance, Scratch, Steer};
 use dodgy_2d::{Agent, AvoidanceOptions};
 
 /// ORCA policy parameters.
@@ -114,7 +114,7 @@ impl Orca {
         u_max: f64,
         others: impl IntoIterator<Item = &'a Sensed>,
         dt: f64,
-    ) -> Command {
+    ) -> Steer {
         let u_d = u_desired.clamp(-u_max, u_max);
         let preferred = Vec2::from_angle(own.heading + u_d / self.heading_gain) * own.speed;
         let v_new = self.avoiding_velocity(agents, own, preferred, others, dt);
@@ -123,7 +123,7 @@ impl Orca {
         } else {
             (self.heading_gain * wrap_to_pi(v_new.angle() - own.heading)).clamp(-u_max, u_max)
         };
-        Command {
+        Steer {
             u,
             u_desired: u_d,
             follows_desired: (u - u_d).abs() <= 1e-9,
@@ -138,14 +138,14 @@ impl Avoidance for Orca {
     }
 
     /// Reads a shared list in place (no copy per vehicle), as the paper's law does.
-    fn command(
+    fn steer(
         &self,
         scratch: &mut Scratch,
         own: &VehicleState,
         u_desired: f64,
         sensing: Sensing<'_>,
         dt: f64,
-    ) -> Result<Command, Error> {
+    ) -> Result<Steer, Error> {
         let u_max = scratch.params().u_max;
         let agents = scratch.buffers::<OrcaAgents>();
         Ok(self.steer(

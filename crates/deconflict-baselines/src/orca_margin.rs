@@ -2,7 +2,7 @@
 //! velocity (campaigns' `orca-margin` variant).
 
 use deconflict::{Error, Sensed, Sensing, VehicleState};
-use deconflict_sim::{Avoidance, Command, Scratch};
+use deconflict_sim::{Avoidance, Scratch, Steer};
 
 use crate::orca::{Orca, OrcaAgents};
 
@@ -36,14 +36,14 @@ impl Avoidance for OrcaWithMargin {
         "orca-margin"
     }
 
-    fn command(
+    fn steer(
         &self,
         scratch: &mut Scratch,
         own: &VehicleState,
         u_desired: f64,
         sensing: Sensing<'_>,
         dt: f64,
-    ) -> Result<Command, Error> {
+    ) -> Result<Steer, Error> {
         let u_max = scratch.params().u_max;
         let MarginBuffers { inflated, agents } = scratch.buffers::<MarginBuffers>();
         inflated.clear();

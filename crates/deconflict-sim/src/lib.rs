@@ -38,8 +38,8 @@ pub use methods::{Method, MethodOptions, Registry, LIVE_LAW, NO_AVOIDANCE, PAPER
 pub use metrics::{Collisions, Metrics, MinSeparation, PairObservation, VehicleMetrics};
 pub use numbers::{Count, Finite, NonNegative, Positive};
 pub use policy::{
-    command_with_gammas, AsymmetricDeconflict, Avoidance, Command, Deconflict, DeconflictLive,
-    NoAvoidance, Scratch,
+    command, AsymmetricDeconflict, Avoidance, Command, Deconflict, DeconflictLive, NoAvoidance,
+    Scratch, Steer,
 };
 pub use record::{
     push_f64, LiveRecord, ParamsRecord, Recording, RunSummary, TrajectoryCsv, VehicleSeries,

@@ -11,33 +11,67 @@ use std::any::Any;
 
 use deconflict::{Controller, Error, Gammas, Live, Params, Sensing, VehicleState};
 
-/// What one vehicle flies for one step.
+/// What a policy decides for one vehicle and step: the turn rate, and the γ± of its own
+/// cones if it steers by cones.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Command {
-    /// Turn rate flown over the step, rad/s, within ±u_max.
+pub struct Steer {
+    /// Turn rate to fly over the step, rad/s, within ±u_max.
     pub u: f64,
     /// Desired turn rate after saturation (eq. (28)/(42)), rad/s.
     pub u_desired: f64,
-    /// The command equals the desired control (within the policy's tolerance, ≤ 1e-9 rad/s).
+    /// The turn rate equals the desired control (within the policy's tolerance, ≤ 1e-9
+    /// rad/s).
     pub follows_desired: bool,
     /// γ± of the cone law the policy steers by, if it steers by one (the paper's law and
     /// its variants); `None` lets the engine supply the paper's law's as a diagnostic.
     pub gammas: Option<Gammas>,
 }
 
-impl Command {
-    /// The command a decision of the paper's law (or of its extension) flies, with its γ±.
+impl Steer {
+    /// What a decision of the paper's law (or of its extension) steers, with its γ±.
     pub fn of_decision(d: &deconflict::Decision) -> Self {
-        Command {
+        Steer {
             u: d.u,
             u_desired: d.u_desired,
             follows_desired: d.follows_desired() || (d.u - d.u_desired).abs() <= 1e-12,
             gammas: Some(d.gammas),
         }
     }
+}
+
+/// What one vehicle flies for one step, with the cone law's diagnostics: the policy's own
+/// γ±, or the paper's law's evaluated beside a policy without cones.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Command {
+    /// Turn rate flown over the step, rad/s, within ±u_max.
+    pub u: f64,
+    /// Desired turn rate after saturation (eq. (28)/(42)), rad/s.
+    pub u_desired: f64,
+    /// γ⁺ of the cone law for this vehicle (diagnostic for every policy), rad.
+    pub gamma_plus: f64,
+    /// γ⁻, rad.
+    pub gamma_minus: f64,
+    /// The own heading is inside a united cone (the law's view, incl. inside-d_sep cones).
+    pub in_conflict: bool,
+    /// The command equals the desired control (within the policy's tolerance).
+    pub follows_desired: bool,
+}
+
+impl Command {
+    /// The command `steer` flies, with diagnostics `gammas`.
+    pub fn new(steer: &Steer, gammas: &Gammas) -> Self {
+        Command {
+            u: steer.u,
+            u_desired: steer.u_desired,
+            gamma_plus: gammas.gamma_plus,
+            gamma_minus: gammas.gamma_minus,
+            in_conflict: gammas.in_conflict(),
+            follows_desired: steer.follows_desired,
+        }
+    }
 
     /// Overrides the command with the desired control limited to ±u_max (a non-cooperative
-    /// vehicle, or the `none` baseline); γ± are kept.
+    /// vehicle); γ± are kept.
     pub fn fly_desired(&mut self, u_max: f64, u_desired: f64) {
         self.u = u_desired.clamp(-u_max, u_max);
         self.u_desired = self.u;
@@ -111,17 +145,17 @@ pub trait Avoidance: Send + Sync + core::fmt::Debug {
     ///
     /// Unless [`Avoidance::steers_by_cones`], the engine has checked the inputs with the
     /// paper's law before the call.
-    fn command(
+    fn steer(
         &self,
         scratch: &mut Scratch,
         own: &VehicleState,
         u_desired: f64,
         sensing: Sensing<'_>,
         dt: f64,
-    ) -> Result<Command, Error>;
+    ) -> Result<Steer, Error>;
 
     /// `true` for a policy that steers by collision cones and reports their γ± in
-    /// [`Command::gammas`] (it then also checks its inputs). Otherwise the engine evaluates
+    /// [`Steer::gammas`] (it then also checks its inputs). Otherwise the engine evaluates
     /// the paper's law beside the policy for the γ± diagnostics.
     fn steers_by_cones(&self) -> bool {
         false
@@ -134,27 +168,28 @@ pub trait Avoidance: Send + Sync + core::fmt::Debug {
     }
 }
 
-/// The command of `policy` for `own`, with γ±: the policy's own or the paper's law's. What
-/// the engine runs for each vehicle and step; tests and tools call it to get the same.
-pub fn command_with_gammas(
+/// The command of `policy` for `own`, with γ±: the policy's own, or the paper's law's
+/// evaluated beside a policy without cones (once, before it: the check of every input).
+/// What the engine runs for each vehicle and step; tests and tools call it to get the same.
+pub fn command(
     policy: &dyn Avoidance,
     scratch: &mut Scratch,
     own: &VehicleState,
     u_desired: f64,
     sensing: Sensing<'_>,
     dt: f64,
-) -> Result<(Command, Gammas), Error> {
+) -> Result<Command, Error> {
     let diagnostic = if policy.steers_by_cones() {
         None
     } else {
         Some(scratch.paper_gammas(own, u_desired, sensing)?)
     };
-    let command = policy.command(scratch, own, u_desired, sensing, dt)?;
-    let gammas = match (command.gammas, diagnostic) {
+    let steer = policy.steer(scratch, own, u_desired, sensing, dt)?;
+    let gammas = match (steer.gammas, diagnostic) {
         (Some(g), _) | (None, Some(g)) => g,
         (None, None) => scratch.paper_gammas(own, u_desired, sensing)?,
     };
-    Ok((command, gammas))
+    Ok(Command::new(&steer, &gammas))
 }
 
 /// The paper's law, eqs. (21)–(29), through [`deconflict::Controller`].
@@ -166,15 +201,15 @@ impl Avoidance for Deconflict {
         "deconflict"
     }
 
-    fn command(
+    fn steer(
         &self,
         scratch: &mut Scratch,
         own: &VehicleState,
         u_desired: f64,
         sensing: Sensing<'_>,
         _dt: f64,
-    ) -> Result<Command, Error> {
-        Ok(Command::of_decision(
+    ) -> Result<Steer, Error> {
+        Ok(Steer::of_decision(
             &scratch.controller.decide(own, u_desired, sensing)?,
         ))
     }
@@ -193,22 +228,22 @@ impl Avoidance for NoAvoidance {
         "none"
     }
 
-    fn command(
+    fn steer(
         &self,
         scratch: &mut Scratch,
         _own: &VehicleState,
         u_desired: f64,
         _sensing: Sensing<'_>,
         _dt: f64,
-    ) -> Result<Command, Error> {
-        let mut c = Command {
-            u: 0.0,
-            u_desired: 0.0,
+    ) -> Result<Steer, Error> {
+        let u_max = scratch.params().u_max;
+        let u = u_desired.clamp(-u_max, u_max);
+        Ok(Steer {
+            u,
+            u_desired: u,
             follows_desired: true,
             gammas: None,
-        };
-        c.fly_desired(scratch.params().u_max, u_desired);
-        Ok(c)
+        })
     }
 }
 
@@ -232,17 +267,17 @@ impl Avoidance for AsymmetricDeconflict {
         "deconflict-asymmetric"
     }
 
-    fn command(
+    fn steer(
         &self,
         scratch: &mut Scratch,
         own: &VehicleState,
         u_desired: f64,
         sensing: Sensing<'_>,
         dt: f64,
-    ) -> Result<Command, Error> {
+    ) -> Result<Steer, Error> {
         let u_max = scratch.params().u_max;
         let limited = u_desired.clamp(-self.right_fraction * u_max, u_max);
-        Deconflict.command(scratch, own, limited, sensing, dt)
+        Deconflict.steer(scratch, own, limited, sensing, dt)
     }
 
     fn steers_by_cones(&self) -> bool {
@@ -285,14 +320,14 @@ impl Avoidance for DeconflictLive {
         true
     }
 
-    fn command(
+    fn steer(
         &self,
         scratch: &mut Scratch,
         own: &VehicleState,
         u_desired: f64,
         sensing: Sensing<'_>,
         _dt: f64,
-    ) -> Result<Command, Error> {
+    ) -> Result<Steer, Error> {
         // The world's parameters with these options; validated only when the controller is
         // (re)built, not on every call.
         let params = Params {
@@ -303,7 +338,7 @@ impl Avoidance for DeconflictLive {
             Some(c) if *c.params() == params => c,
             slot => slot.insert(Controller::new(params)?),
         };
-        Ok(Command::of_decision(
+        Ok(Steer::of_decision(
             &controller.decide(own, u_desired, sensing)?,
         ))
     }

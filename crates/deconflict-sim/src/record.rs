@@ -97,15 +97,15 @@ impl Recording {
             .zip(world.states())
             .zip(world.steps())
         {
-            let (c, g) = (&step.command, &step.gammas);
+            let c = &step.command;
             series.x.push(state.position.x);
             series.y.push(state.position.y);
             series.heading.push(state.heading);
             series.u.push(c.u);
             series.u_desired.push(c.u_desired);
-            series.gamma_plus.push(g.gamma_plus);
-            series.gamma_minus.push(g.gamma_minus);
-            series.in_conflict.push(g.in_conflict());
+            series.gamma_plus.push(c.gamma_plus);
+            series.gamma_minus.push(c.gamma_minus);
+            series.in_conflict.push(c.in_conflict);
             series.follows_desired.push(c.follows_desired);
         }
     }
@@ -160,7 +160,7 @@ impl<W: Write> TrajectoryCsv<W> {
             .zip(world.states())
             .zip(world.steps())
         {
-            let (c, g) = (&step.command, &step.gammas);
+            let c = &step.command;
             let line = &mut self.line;
             line.clear();
             push_f64(line, t);
@@ -171,17 +171,13 @@ impl<W: Write> TrajectoryCsv<W> {
                 s.heading,
                 c.u,
                 c.u_desired,
-                g.gamma_plus,
-                g.gamma_minus,
+                c.gamma_plus,
+                c.gamma_minus,
             ] {
                 line.push(',');
                 push_f64(line, x);
             }
-            line.push_str(if g.in_conflict() {
-                ",true\n"
-            } else {
-                ",false\n"
-            });
+            line.push_str(if c.in_conflict { ",true\n" } else { ",false\n" });
             self.out.write_all(line.as_bytes())?;
             self.rows += 1;
         }

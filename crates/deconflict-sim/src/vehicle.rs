@@ -2,7 +2,7 @@
 //! and the split of vehicles into parallel work items. Shared by the world that fills them
 //! and the metrics that read them.
 
-use deconflict::{Gammas, VehicleState};
+use deconflict::VehicleState;
 use rayon::prelude::*;
 
 use crate::desired::Desired;
@@ -28,11 +28,8 @@ pub struct Vehicle {
 /// What each vehicle observed and did in the current step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct VehicleStep {
-    /// The command it flies over the step.
+    /// The command it flies over the step, with the cone law's γ± diagnostics.
     pub command: Command,
-    /// γ± and conflict of the cone law: the policy's own, or the paper's law's evaluated
-    /// beside a policy without cones (diagnostics for every policy).
-    pub gammas: Gammas,
     /// Distance to the nearest sensed vehicle (∞ if none).
     pub nearest: f64,
     /// Index of that vehicle (`u32::MAX` if none).

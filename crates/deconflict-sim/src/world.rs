@@ -7,7 +7,7 @@
 //! bit-identical whatever the number of threads.
 
 use deconflict::pair::Relative;
-use deconflict::{Gammas, Params, Sensed, Sensing, Vec2, VehicleState};
+use deconflict::{Params, Sensed, Sensing, Vec2, VehicleState};
 use rayon::prelude::*;
 
 use std::sync::Mutex;
@@ -17,7 +17,7 @@ use crate::error::SimError;
 use crate::grid::Grid;
 use crate::integrate::advance;
 use crate::metrics::{observe_item, Accumulator, Metrics, PairObservation, Scan};
-use crate::policy::{command_with_gammas, Avoidance, Command, Deconflict, Scratch};
+use crate::policy::{command, Avoidance, Command, Deconflict, Scratch};
 use crate::vehicle::{for_each_chunk, CHUNK};
 pub use crate::vehicle::{Vehicle, VehicleStep};
 
@@ -249,7 +249,7 @@ impl StepContext<'_> {
                 format!("desired controller returned u_desired = {u_desired} at t = {t}"),
             ));
         }
-        (step.command, step.gammas) = command_with_gammas(
+        step.command = command(
             self.policy,
             &mut w.scratch,
             own,
@@ -286,7 +286,6 @@ impl PairScan {
             nearest_sq: f64::INFINITY,
             step: VehicleStep {
                 command: Command::default(),
-                gammas: Gammas::CLEAR,
                 nearest: f64::INFINITY,
                 nearest_index: u32::MAX,
                 conflicted: false,

@@ -14,7 +14,7 @@ use deconflict_eval::{
     merge_dirs, read_results, results_header, run_campaign, wilson_interval, Campaign, Progress,
     Shard, RESULTS_FILE,
 };
-use deconflict_sim::{command_with_gammas, Avoidance, Scratch, SplitMix64};
+use deconflict_sim::{command, Avoidance, Scratch, SplitMix64};
 
 fn quiet(_: Progress<'_>) {}
 
@@ -196,9 +196,8 @@ fn baselines_stay_within_u_max_and_finite() {
         for p in &policies {
             for _ in 0..3 {
                 let u_d = rng.range(-5.0, 5.0);
-                let (c, gammas) =
-                    command_with_gammas(&**p, &mut scratch, own, u_d, Sensing::list(sensed), 0.01)
-                        .expect("valid input");
+                let c = command(&**p, &mut scratch, own, u_d, Sensing::list(sensed), 0.01)
+                    .expect("valid input");
                 assert!(
                     c.u.is_finite() && c.u.abs() <= params.u_max,
                     "{}: u = {} for {} neighbours",
@@ -206,7 +205,7 @@ fn baselines_stay_within_u_max_and_finite() {
                     c.u,
                     sensed.len()
                 );
-                assert!(c.u_desired.is_finite() && gammas.gamma_plus.is_finite());
+                assert!(c.u_desired.is_finite() && c.gamma_plus.is_finite());
             }
         }
     }
@@ -379,14 +378,14 @@ fn cbf_counts_infeasible_calls() {
     let own = VehicleState::at(0.0, 0.0);
     let other = Sensed::new(&VehicleState::at(3.0, 0.0).with_heading(PI), 2.0);
     let c = cbf
-        .command(&mut scratch, &own, 0.2, Sensing::list(&[other]), 0.01)
+        .steer(&mut scratch, &own, 0.2, Sensing::list(&[other]), 0.01)
         .unwrap();
     assert_eq!(cbf.failures(), 1);
     assert_eq!(c.u, 0.2, "no authority: the desired control is flown");
     // Offset a little: the filter turns away.
     let other = Sensed::new(&VehicleState::at(6.0, 0.5).with_heading(PI), 2.0);
     let c = cbf
-        .command(&mut scratch, &own, 0.0, Sensing::list(&[other]), 0.01)
+        .steer(&mut scratch, &own, 0.0, Sensing::list(&[other]), 0.01)
         .unwrap();
     assert!(
         c.u < 0.0,

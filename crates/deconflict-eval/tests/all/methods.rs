@@ -3,7 +3,7 @@
 use deconflict::{Params, Sensed, Sensing, Vec2, VehicleState};
 use deconflict_baselines::{Orca, OrcaWithMargin};
 use deconflict_sim::{
-    command_with_gammas, AsymmetricDeconflict, Avoidance, MethodOptions, Scratch, SplitMix64,
+    command, AsymmetricDeconflict, Avoidance, MethodOptions, Scratch, SplitMix64,
 };
 
 /// Every policy gives the same command and γ± on a shared list with the own entry skipped as
@@ -46,26 +46,11 @@ fn shared_lists_give_the_same_command() {
             let skip = case % (list.len() + 1);
             let mut shared = list.clone();
             shared.insert(skip, Sensed::new(&own, 2.0));
-            let mut call = |sensing| {
-                command_with_gammas(&**policy, &mut scratch, &own, 0.1, sensing, 0.01).unwrap()
-            };
+            let mut call =
+                |sensing| command(&**policy, &mut scratch, &own, 0.1, sensing, 0.01).unwrap();
             let alone = call(Sensing::list(&list));
             let via_shared = call(Sensing::shared(&shared, skip));
-            let flown = |c: &deconflict_sim::Command| (c.u, c.u_desired, c.follows_desired);
-            assert_eq!(flown(&via_shared.0), flown(&alone.0), "{name}, case {case}");
-            // γ± name sensed vehicles by list position: shift the alone ones past `skip`.
-            let shift = |s: Option<usize>| s.map(|i| if i >= skip { i + 1 } else { i });
-            let (a, b) = (alone.1, via_shared.1);
-            assert_eq!(
-                (a.gamma_plus, a.gamma_minus, a.situation),
-                (b.gamma_plus, b.gamma_minus, b.situation),
-                "{name}, case {case}"
-            );
-            assert_eq!(
-                (shift(a.plus_source), shift(a.minus_source)),
-                (b.plus_source, b.minus_source),
-                "{name}, case {case}"
-            );
+            assert_eq!(via_shared, alone, "{name}, case {case}");
         }
     }
 }

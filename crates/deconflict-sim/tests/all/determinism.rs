@@ -108,12 +108,7 @@ fn re_sorting_during_a_run_changes_no_vehicle_and_no_metric() {
                     .vehicles()
                     .iter()
                     .zip(w.states().iter().zip(w.steps()))
-                    .map(|(v, (s, step))| {
-                        // Everything but the sources of γ±, which are storage positions.
-                        let (c, g) = (step.command, step.gammas);
-                        let flown = (c.u, c.u_desired, c.follows_desired);
-                        (v.id, *s, flown, (g.gamma_plus, g.gamma_minus, g.situation))
-                    })
+                    .map(|(v, (s, step))| (v.id, *s, step.command))
                     .collect();
                 frame.sort_unstable_by_key(|r| r.0);
                 frames.push(frame);
