@@ -19,19 +19,21 @@
 //! ```
 //! Every run is one (method, family, n, seed); runs are numbered in the order family → size →
 //! seed → method, so the same scenario is flown by every method back to back. Each scenario is
-//! built as scenario-file text and parsed by [`Scenario::parse`], so a campaign uses exactly
-//! the generators and validation of `deconflict run`; [`Campaign::scenario_text`] prints it.
+//! built as a value ([`Campaign::scenario`]: listed vehicles and generators of the engine,
+//! the same types a scenario file is parsed into); [`Campaign::scenario_text`] prints it as a
+//! file that `deconflict run` flies identically (tested for every family).
 
 use core::f64::consts::{PI, TAU};
 use std::fmt::Write as _;
 
-use deconflict::{Live, Params, Vec2};
+use deconflict::{Live, Params, Vec2, VehicleState};
 use serde::Deserialize;
 
 use deconflict_baselines::{Cbf, HeadingBands, Orca, OrcaWithMargin};
 use deconflict_sim::{
-    bearing, AsymmetricDeconflict, Avoidance, Count, Deconflict, DeconflictLive, ExitSpec,
-    HorizonSpec, LiveSpec, NoAvoidance, NonNegative, Positive, Scenario, SimError, SplitMix64,
+    bearing, AsymmetricDeconflict, Avoidance, Count, Deconflict, DeconflictLive, DesiredPlan,
+    ExitSpec, Generator, GoalPoint, HorizonSpec, LiveSpec, NoAvoidance, NonNegative, Positive,
+    Scenario, Settings, SimError, SplitMix64, VehiclePlan, PAPER_LAW,
 };
 
 /// The built-in smoke campaign (`campaigns/smoke.toml`): seconds on two cores.
@@ -336,6 +338,26 @@ impl Method {
     }
 }
 
+/// Goal seeking as campaigns fly it: capture radius 1, gain 1.
+fn goal_seeking(goal: GoalPoint) -> DesiredPlan {
+    DesiredPlan::Goal {
+        goal,
+        radius: 1.0,
+        gain: 1.0,
+    }
+}
+
+/// [`goal_seeking`] as a scenario file writes it.
+fn goal_toml(goal: GoalPoint) -> String {
+    match goal {
+        GoalPoint::At(g) => format!(
+            "{{ kind = \"goal\", goal = [{:?}, {:?}], radius = 1.0, gain = 1.0 }}",
+            g.x, g.y
+        ),
+        _ => "{ kind = \"goal\", antipode = true, radius = 1.0, gain = 1.0 }".to_string(),
+    }
+}
+
 /// A validated scenario family.
 #[derive(Clone, Debug)]
 pub struct Family {
@@ -614,72 +636,64 @@ impl Campaign {
     }
 
     /// The scenario of family `family` at size `n` and `seed` (policy left at the default;
-    /// the campaign sets it per method).
+    /// the campaign sets it per method), built as a value: the same vehicles, settings and
+    /// seed that [`Campaign::scenario_text`] prints for `deconflict run`.
     pub fn scenario(&self, family: usize, n: usize, seed: u64) -> Result<Scenario, SimError> {
         let f = &self.families[family];
-        Scenario::parse(
-            &self.scenario_text(family, n, seed)?,
-            &format!("{}-n{n}-s{seed}", f.name),
-            &deconflict_sim::Registry::laws(),
-        )
+        let p = &self.params;
+        let (listed, generators) = self.vehicle_plans(f, n, seed)?;
+        Ok(Scenario {
+            name: format!("{}-n{n}-s{seed}", f.name),
+            settings: Settings {
+                params: Params {
+                    d_sep: p.d_sep,
+                    u_max: p.u_max,
+                    epsilon: p.epsilon,
+                    ..Params::default()
+                },
+                dt: self.dt,
+                duration: self.duration(f, n),
+                sensing_range: self.sensing_range,
+            },
+            seed,
+            method: PAPER_LAW,
+            live: Live::PAPER,
+            listed,
+            generators,
+            non_cooperative_fraction: match f.kind {
+                FamilyKind::RandomDisc {
+                    non_cooperative_fraction,
+                    ..
+                } => non_cooperative_fraction,
+                _ => 0.0,
+            },
+        })
     }
 
-    /// Scenario-file text (see `scenarios/README.md`) of one (family, n, seed), without a
-    /// `policy` line: `deconflict run` accepts it once a policy is added.
-    pub fn scenario_text(&self, family: usize, n: usize, seed: u64) -> Result<String, SimError> {
-        let f = &self.families[family];
-        let p = &self.params;
-        let mut t = String::new();
-        let _ = writeln!(t, "name = \"{}-n{n}-s{seed}\"", f.name);
-        let _ = writeln!(t, "duration = {:?}", self.duration(f, n));
-        let _ = writeln!(t, "dt = {:?}", self.dt);
-        let _ = writeln!(t, "seed = {seed}");
-        if let Some(r) = self.sensing_range {
-            let _ = writeln!(t, "sensing_range = {r:?}");
-        }
-        if let FamilyKind::RandomDisc {
-            non_cooperative_fraction,
-            ..
-        } = f.kind
-        {
-            if non_cooperative_fraction > 0.0 {
-                let _ = writeln!(t, "non_cooperative_fraction = {non_cooperative_fraction:?}");
-            }
-        }
-        let _ = writeln!(
-            t,
-            "[params]\nd_sep = {:?}\nu_max = {:?}\nepsilon = {:?}",
-            p.d_sep, p.u_max, p.epsilon
-        );
-        let goal = "{ kind = \"goal\", antipode = true, radius = 1.0, gain = 1.0 }";
+    /// The listed vehicles and generators of family `f` at size `n` and `seed`.
+    fn vehicle_plans(
+        &self,
+        f: &Family,
+        n: usize,
+        seed: u64,
+    ) -> Result<(Vec<VehiclePlan>, Vec<Generator>), SimError> {
+        let d_sep = self.params.d_sep;
         let mut rng = SplitMix64::new(seed ^ f.kind.salt());
-        let vehicle = |t: &mut String,
-                       x: f64,
-                       y: f64,
-                       heading: f64,
-                       speed: f64,
-                       goal: Option<Vec2>| {
-            let _ = writeln!(
-                t,
-                "[[vehicles]]\nx = {x:?}\ny = {y:?}\nheading = {heading:?}\nspeed = {speed:?}"
-            );
-            match goal {
-                Some(g) if g == Vec2::new(x, y) => {
-                    let _ = writeln!(
-                        t,
-                        "desired = {{ kind = \"goal\", antipode = true, radius = 1.0, gain = 1.0 }}"
-                    );
-                }
-                Some(g) => {
-                    let _ = writeln!(
-                        t,
-                        "desired = {{ kind = \"goal\", goal = [{:?}, {:?}], radius = 1.0, gain = 1.0 }}",
-                        g.x, g.y
-                    );
-                }
-                None => {}
-            }
+        let mut listed = Vec::new();
+        let mut vehicle = |x: f64, y: f64, heading: f64, speed: f64, goal: Option<GoalPoint>| {
+            listed.push(VehiclePlan {
+                start: VehicleState::at(x, y)
+                    .with_heading(heading)
+                    .with_speed(speed),
+                radius: d_sep / 2.0,
+                cooperative: true,
+                desired: match goal {
+                    Some(goal) => goal_seeking(goal),
+                    None => DesiredPlan::default(),
+                },
+            });
         };
+        let mut generators = Vec::new();
         match f.kind {
             FamilyKind::CircleSwap {
                 spacing,
@@ -688,17 +702,21 @@ impl Campaign {
             } => {
                 let r = circle_radius(n, spacing, min_radius);
                 if jitter == 0.0 {
-                    let _ = writeln!(
-                        t,
-                        "[[generate]]\nkind = \"circle\"\nn = {n}\nradius = {r:?}\ndesired = {goal}"
-                    );
+                    generators.push(Generator::Circle {
+                        n,
+                        radius: r,
+                        center: Vec2::ZERO,
+                        phase: 0.0,
+                        speed: 1.0,
+                        desired: goal_seeking(GoalPoint::Antipode),
+                    });
                 } else {
                     let step = TAU / n as f64;
                     for k in 0..n {
                         let a = k as f64 * step + rng.range(-0.5, 0.5) * jitter * step;
                         let h = a + PI + rng.range(-0.5, 0.5) * jitter * 0.2;
                         let p = Vec2::new(r * a.cos(), r * a.sin());
-                        vehicle(&mut t, p.x, p.y, h, 1.0, Some(p));
+                        vehicle(p.x, p.y, h, 1.0, Some(GoalPoint::Antipode));
                     }
                 }
             }
@@ -718,7 +736,7 @@ impl Campaign {
                 })?;
                 for (p, g) in starts.iter().zip(&goals) {
                     let h = bearing(*p, *g) + rng.range(-jitter, jitter);
-                    vehicle(&mut t, p.x, p.y, h, 1.0, Some(*g));
+                    vehicle(p.x, p.y, h, 1.0, Some(GoalPoint::At(*g)));
                 }
             }
             FamilyKind::CrossingFlows {
@@ -733,14 +751,7 @@ impl Campaign {
                     let from = fl as f64 * turn;
                     for k in 0..per_flow {
                         let along = distance + k as f64 * spacing + rng.range(-jitter, jitter);
-                        vehicle(
-                            &mut t,
-                            along * from.cos(),
-                            along * from.sin(),
-                            from + PI,
-                            1.0,
-                            None,
-                        );
+                        vehicle(along * from.cos(), along * from.sin(), from + PI, 1.0, None);
                     }
                 }
             }
@@ -749,8 +760,8 @@ impl Campaign {
                 max_offset,
             } => {
                 let off = rng.range(-max_offset, max_offset);
-                vehicle(&mut t, -separation / 2.0, 0.0, 0.0, 1.0, None);
-                vehicle(&mut t, separation / 2.0, off, PI, 1.0, None);
+                vehicle(-separation / 2.0, 0.0, 0.0, 1.0, None);
+                vehicle(separation / 2.0, off, PI, 1.0, None);
             }
             FamilyKind::Overtaking {
                 separation,
@@ -759,14 +770,87 @@ impl Campaign {
                 max_offset,
             } => {
                 let off = rng.range(-max_offset, max_offset);
-                vehicle(&mut t, 0.0, 0.0, 0.0, fast_speed, None);
-                vehicle(&mut t, separation, off, 0.0, slow_speed, None);
+                vehicle(0.0, 0.0, 0.0, fast_speed, None);
+                vehicle(separation, off, 0.0, slow_speed, None);
             }
             FamilyKind::RandomConflicted { radius, jitter } => {
-                let _ = writeln!(
-                    t,
-                    "[[generate]]\nkind = \"random_conflicted\"\nn = {n}\nradius = {radius:?}\njitter = {jitter:?}"
-                );
+                generators.push(Generator::RandomConflicted {
+                    n,
+                    radius,
+                    jitter,
+                    speed: 1.0,
+                    desired: DesiredPlan::default(),
+                });
+            }
+        }
+        for (k, v) in listed.iter().enumerate() {
+            v.start
+                .validate()
+                .map_err(|e| SimError::law(format!("vehicles[{k}]"), e))?;
+        }
+        Ok((listed, generators))
+    }
+
+    /// Scenario-file text (see `scenarios/README.md`) of one (family, n, seed), without a
+    /// `policy` line: `deconflict run` accepts it once a policy is added, and flies exactly
+    /// the scenario of [`Campaign::scenario`] (tested).
+    pub fn scenario_text(&self, family: usize, n: usize, seed: u64) -> Result<String, SimError> {
+        let s = self.scenario(family, n, seed)?;
+        let p = &s.settings.params;
+        let mut t = String::new();
+        let _ = writeln!(t, "name = \"{}\"", s.name);
+        let _ = writeln!(t, "duration = {:?}", s.settings.duration);
+        let _ = writeln!(t, "dt = {:?}", s.settings.dt);
+        let _ = writeln!(t, "seed = {seed}");
+        if let Some(r) = s.settings.sensing_range {
+            let _ = writeln!(t, "sensing_range = {r:?}");
+        }
+        if s.non_cooperative_fraction > 0.0 {
+            let _ = writeln!(
+                t,
+                "non_cooperative_fraction = {:?}",
+                s.non_cooperative_fraction
+            );
+        }
+        let _ = writeln!(
+            t,
+            "[params]\nd_sep = {:?}\nu_max = {:?}\nepsilon = {:?}",
+            p.d_sep, p.u_max, p.epsilon
+        );
+        for v in &s.listed {
+            let (x, y) = (v.start.position.x, v.start.position.y);
+            let _ = writeln!(
+                t,
+                "[[vehicles]]\nx = {x:?}\ny = {y:?}\nheading = {:?}\nspeed = {:?}",
+                v.start.heading, v.start.speed
+            );
+            if let DesiredPlan::Goal { goal, .. } = v.desired {
+                let _ = writeln!(t, "desired = {}", goal_toml(goal));
+            }
+        }
+        for g in &s.generators {
+            match g {
+                Generator::Circle { n, radius, .. } => {
+                    let _ = writeln!(
+                        t,
+                        "[[generate]]\nkind = \"circle\"\nn = {n}\nradius = {radius:?}\ndesired = {}",
+                        goal_toml(GoalPoint::Antipode)
+                    );
+                }
+                Generator::RandomConflicted {
+                    n, radius, jitter, ..
+                } => {
+                    let _ = writeln!(
+                        t,
+                        "[[generate]]\nkind = \"random_conflicted\"\nn = {n}\nradius = {radius:?}\njitter = {jitter:?}"
+                    );
+                }
+                other => {
+                    return Err(SimError::invalid(
+                        "family",
+                        format!("no scenario text for generator {other:?}"),
+                    ))
+                }
             }
         }
         Ok(t)

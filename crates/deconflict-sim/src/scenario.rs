@@ -7,13 +7,11 @@
 
 use std::path::Path;
 
-use core::f64::consts::{PI, TAU};
-use deconflict::pair::Relative;
 use deconflict::{Live, Params, Saturation, Vec2, VehicleState};
 use serde::Deserialize;
 
-use crate::desired::{bearing, ConstantTurn, Desired, PathFollowing, Waypoints};
 use crate::error::SimError;
+use crate::generators::{DesiredPlan, Generator, GoalPoint, HeadingRule, VehiclePlan};
 use crate::live_spec::LiveSpec;
 use crate::methods::{Method, MethodOptions, Registry, LIVE_LAW, PAPER_LAW};
 use crate::policy::Avoidance;
@@ -85,17 +83,6 @@ pub enum DesiredSpec {
         /// Gain, 1/s (default 1).
         gain: Option<Positive>,
     },
-}
-
-/// How generated vehicles are pointed.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum HeadingRule {
-    /// Toward the generator's centre (default).
-    #[default]
-    Inward,
-    /// Uniformly random.
-    Random,
 }
 
 /// One explicitly listed vehicle.
@@ -277,8 +264,9 @@ pub struct ScenarioFile {
     pub generate: Vec<GeneratorSpec>,
 }
 
-/// A validated scenario, ready to build worlds.
-#[derive(Clone, Debug)]
+/// A validated scenario, ready to build worlds: every default resolved, every value checked.
+/// Parsed from a file ([`Scenario::parse`]) or built as a value (campaigns).
+#[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
     /// Name (file stem if not given).
     pub name: String,
@@ -290,7 +278,12 @@ pub struct Scenario {
     pub method: Method,
     /// Options of `deconflict-live`, resolved (the paper's law for other policies).
     pub live: Live,
-    file: ScenarioFile,
+    /// The listed vehicles (`[[vehicles]]`), in file order, before the generated ones.
+    pub listed: Vec<VehiclePlan>,
+    /// The generators (`[[generate]]`), in file order.
+    pub generators: Vec<Generator>,
+    /// Fraction of all vehicles, chosen by the seed, that do not avoid (0: none).
+    pub non_cooperative_fraction: f64,
 }
 
 impl Scenario {
@@ -376,6 +369,22 @@ impl Scenario {
             duration: file.duration.map_or(20.0, |v| v.0),
             sensing_range: file.sensing_range.map(|v| v.0),
         };
+        let default_desired = file
+            .desired
+            .as_ref()
+            .map_or_else(DesiredPlan::default, desired_plan);
+        let listed = file
+            .vehicles
+            .iter()
+            .enumerate()
+            .map(|(k, v)| vehicle_plan(v, k, params.d_sep, &default_desired))
+            .collect::<Result<_, _>>()?;
+        let generators = file
+            .generate
+            .iter()
+            .enumerate()
+            .map(|(k, g)| generator(g, k, params.d_sep, &default_desired))
+            .collect::<Result<_, _>>()?;
         Ok(Scenario {
             name: file
                 .name
@@ -385,65 +394,44 @@ impl Scenario {
             seed: file.seed.unwrap_or(0),
             method,
             live,
-            file,
+            listed,
+            generators,
+            non_cooperative_fraction: file.non_cooperative_fraction.map_or(0.0, |f| f.0),
         })
     }
 
-    /// Generates the vehicles (deterministic in the seed).
+    /// Generates the vehicles (deterministic in the seed): the listed ones, then each
+    /// generator's, then the non-cooperative ones chosen.
     pub fn vehicles(&self) -> Result<Vec<Vehicle>, SimError> {
         let d_sep = self.settings.params.d_sep;
-        let default_desired = self
-            .file
-            .desired
-            .clone()
-            .unwrap_or(DesiredSpec::Path { k1: None, k2: None });
-        let mut rng = SplitMix64::new(self.seed);
         let mut out: Vec<Vehicle> = Vec::new();
-        let push =
-            |out: &mut Vec<Vehicle>, start: VehicleState, desired: &DesiredSpec, center: Vec2| {
-                let id = out.len() as u32;
+        for v in &self.listed {
+            out.push(Vehicle {
+                id: out.len() as u32,
+                start: v.start,
+                desired: v.desired.build(&v.start, Vec2::ZERO),
+                cooperative: v.cooperative,
+                radius: v.radius,
+            });
+        }
+        let mut rng = SplitMix64::new(self.seed);
+        for (k, g) in self.generators.iter().enumerate() {
+            let field = format!("generate[{k}]");
+            g.generate(&field, d_sep, &mut rng, &mut |start, desired, center| {
                 out.push(Vehicle {
-                    id,
+                    id: out.len() as u32,
                     start,
-                    desired: build_desired(desired, &start, center),
+                    desired: desired.build(&start, center),
                     cooperative: true,
                     radius: d_sep / 2.0,
                 });
-            };
-        for (k, v) in self.file.vehicles.iter().enumerate() {
-            let start = VehicleState::at(v.x.0, v.y.0)
-                .with_heading(v.heading.0)
-                .with_speed(v.speed.map_or(1.0, |s| s.0));
-            start
-                .validate()
-                .map_err(|e| SimError::law(format!("vehicles[{k}]"), e))?;
-            push(
-                &mut out,
-                start,
-                v.desired.as_ref().unwrap_or(&default_desired),
-                Vec2::ZERO,
-            );
-            let last = out.last_mut().expect("just pushed");
-            last.cooperative = v.cooperative.unwrap_or(true);
-            if let Some(r) = v.radius {
-                last.radius = r.0;
-            }
+            })?;
         }
-        for (k, g) in self.file.generate.iter().enumerate() {
-            let field = format!("generate[{k}]");
-            generate(
-                g,
-                &field,
-                d_sep,
-                &mut rng,
-                &default_desired,
-                &mut |start, desired, center| push(&mut out, start, desired, center),
-            )?;
-        }
-        if let Some(f) = self.file.non_cooperative_fraction {
+        let f = self.non_cooperative_fraction;
+        if f > 0.0 {
             let mut picker = SplitMix64::new(self.seed ^ 0x006e_6f6e_636f_6f70);
             for v in out.iter_mut() {
-                if picker.unit() < f.0 {
+                if picker.unit() < f {
                     v.cooperative = false;
                 }
             }
@@ -476,305 +464,213 @@ pub fn load_file<T>(
     })
 }
 
-fn build_desired(spec: &DesiredSpec, start: &VehicleState, center: Vec2) -> Desired {
+/// A desired controller as written, with its defaults.
+fn desired_plan(spec: &DesiredSpec) -> DesiredPlan {
+    let radius_gain = |radius: &Option<Positive>, gain: &Option<Positive>| {
+        (radius.map_or(1.0, |v| v.0), gain.map_or(1.0, |v| v.0))
+    };
     match spec {
-        DesiredSpec::Path { k1, k2 } => Desired::from(PathFollowing {
-            origin: start.position,
-            heading: start.heading,
+        DesiredSpec::Path { k1, k2 } => DesiredPlan::Path {
             k1: k1.map_or(1.0, |v| v.0),
             k2: k2.map_or(5.0, |v| v.0),
-        }),
-        DesiredSpec::Constant { rate } => Desired::from(ConstantTurn {
+        },
+        DesiredSpec::Constant { rate } => DesiredPlan::Constant {
             rate: rate.map_or(0.0, |v| v.0),
-        }),
+        },
         DesiredSpec::Goal {
             goal,
             antipode,
             radius,
             gain,
         } => {
-            let point = match (goal, antipode) {
-                (Some([x, y]), _) => Vec2::new(x.0, y.0),
-                (None, Some(true)) => center * 2.0 - start.position,
-                _ => start.position + Vec2::from_angle(start.heading) * 1e6,
+            let (radius, gain) = radius_gain(radius, gain);
+            let goal = match (goal, antipode) {
+                (Some([x, y]), _) => GoalPoint::At(Vec2::new(x.0, y.0)),
+                (None, Some(true)) => GoalPoint::Antipode,
+                _ => GoalPoint::Ahead,
             };
-            Desired::from(Waypoints::new(
-                vec![point],
-                radius.map_or(1.0, |v| v.0),
-                gain.map_or(1.0, |v| v.0),
-            ))
+            DesiredPlan::Goal { goal, radius, gain }
         }
         DesiredSpec::Waypoints {
             points,
             radius,
             gain,
-        } => Desired::from(Waypoints::new(
-            points.iter().map(|[x, y]| Vec2::new(x.0, y.0)).collect(),
-            radius.map_or(1.0, |v| v.0),
-            gain.map_or(1.0, |v| v.0),
-        )),
-    }
-}
-
-fn center_of(c: &Option<[Finite; 2]>) -> Vec2 {
-    c.map_or(Vec2::ZERO, |[x, y]| Vec2::new(x.0, y.0))
-}
-
-fn state(p: Vec2, heading: f64, speed: f64, field: &str) -> Result<VehicleState, SimError> {
-    let state = VehicleState::at(p.x, p.y)
-        .with_heading(heading)
-        .with_speed(speed);
-    state.validate().map_err(|e| SimError::law(field, e))?;
-    Ok(state)
-}
-
-/// Rejection sampling of `n` points at least `spacing` apart; errors after many misses.
-fn spaced_points(
-    n: usize,
-    spacing: f64,
-    rng: &mut SplitMix64,
-    field: &str,
-    mut sample: impl FnMut(&mut SplitMix64) -> Vec2,
-) -> Result<Vec<Vec2>, SimError> {
-    let mut pts: Vec<Vec2> = Vec::with_capacity(n);
-    let mut misses = 0usize;
-    // O(n²) check: fine for the hundreds of vehicles these generators are for; the
-    // `density` generator (no spacing) serves huge n.
-    while pts.len() < n {
-        let p = sample(rng);
-        if spacing == 0.0 || pts.iter().all(|q| (*q - p).length() >= spacing) {
-            pts.push(p);
-            misses = 0;
-        } else {
-            misses += 1;
-            if misses > 100_000 {
-                return Err(SimError::invalid(
-                    field,
-                    format!("cannot place {n} vehicles {spacing} apart: the area is too small"),
-                ));
+        } => {
+            let (radius, gain) = radius_gain(radius, gain);
+            DesiredPlan::Waypoints {
+                points: points.iter().map(|[x, y]| Vec2::new(x.0, y.0)).collect(),
+                radius,
+                gain,
             }
         }
     }
-    Ok(pts)
 }
 
-fn generate(
-    g: &GeneratorSpec,
-    field: &str,
+/// `[[vehicles]]` entry `k`, with the scenario's defaults.
+fn vehicle_plan(
+    v: &VehicleSpec,
+    k: usize,
     d_sep: f64,
-    rng: &mut SplitMix64,
-    default_desired: &DesiredSpec,
-    push: &mut dyn FnMut(VehicleState, &DesiredSpec, Vec2),
-) -> Result<(), SimError> {
-    let pick = |d: &Option<DesiredSpec>| d.clone().unwrap_or_else(|| default_desired.clone());
-    match g {
+    default_desired: &DesiredPlan,
+) -> Result<VehiclePlan, SimError> {
+    let start = VehicleState::at(v.x.0, v.y.0)
+        .with_heading(v.heading.0)
+        .with_speed(v.speed.map_or(1.0, |s| s.0));
+    start
+        .validate()
+        .map_err(|e| SimError::law(format!("vehicles[{k}]"), e))?;
+    Ok(VehiclePlan {
+        start,
+        radius: v.radius.map_or(d_sep / 2.0, |r| r.0),
+        cooperative: v.cooperative.unwrap_or(true),
+        desired: v
+            .desired
+            .as_ref()
+            .map_or_else(|| default_desired.clone(), desired_plan),
+    })
+}
+
+/// `[[generate]]` entry `k`, with the scenario's defaults (speed 1, centre at the origin,
+/// spacing d_sep, the scenario's desired controller, and each kind's own).
+fn generator(
+    g: &GeneratorSpec,
+    k: usize,
+    d_sep: f64,
+    default_desired: &DesiredPlan,
+) -> Result<Generator, SimError> {
+    let plan = |d: &Option<DesiredSpec>| {
+        d.as_ref()
+            .map_or_else(|| default_desired.clone(), desired_plan)
+    };
+    let speed = |s: &Option<NonNegative>| s.map_or(1.0, |s| s.0);
+    let center = |c: &Option<[Finite; 2]>| c.map_or(Vec2::ZERO, |[x, y]| Vec2::new(x.0, y.0));
+    let spacing = |s: &Option<NonNegative>| s.map_or(d_sep, |s| s.0);
+    Ok(match g {
         GeneratorSpec::Circle {
             n,
             radius,
-            center,
+            center: c,
             phase,
-            speed,
+            speed: v,
             desired,
-        } => {
-            let c = center_of(center);
-            let desired = pick(desired);
-            for k in 0..n.0 {
-                let a = phase.map_or(0.0, |p| p.0) + k as f64 * TAU / n.0 as f64;
-                let p = c + Vec2::from_angle(a) * radius.0;
-                push(
-                    state(p, a + PI, speed.map_or(1.0, |s| s.0), field)?,
-                    &desired,
-                    c,
-                );
-            }
-        }
+        } => Generator::Circle {
+            n: n.0,
+            radius: radius.0,
+            center: center(c),
+            phase: phase.map_or(0.0, |p| p.0),
+            speed: speed(v),
+            desired: plan(desired),
+        },
         GeneratorSpec::RandomDisc {
             n,
             radius,
-            center,
+            center: c,
             min_spacing,
             heading,
             jitter,
-            speed,
+            speed: v,
             desired,
-        } => {
-            let c = center_of(center);
-            let r = radius.0;
-            let pts = spaced_points(n.0, min_spacing.map_or(d_sep, |s| s.0), rng, field, |rng| {
-                let rad = r * rng.unit().sqrt();
-                c + Vec2::from_angle(rng.range(0.0, TAU)) * rad
-            })?;
-            let desired = pick(desired);
-            for p in pts {
-                let h = heading_by(heading.unwrap_or_default(), p, c, rng)
-                    + jitter.map_or(0.0, |j| rng.range(-j.0, j.0));
-                push(state(p, h, speed.map_or(1.0, |s| s.0), field)?, &desired, c);
-            }
-        }
+        } => Generator::RandomDisc {
+            n: n.0,
+            radius: radius.0,
+            center: center(c),
+            min_spacing: spacing(min_spacing),
+            heading: heading.unwrap_or_default(),
+            jitter: jitter.map(|j| j.0),
+            speed: speed(v),
+            desired: plan(desired),
+        },
         GeneratorSpec::RandomBox {
             n,
             width,
             height,
-            center,
+            center: c,
             min_spacing,
             heading,
-            speed,
+            speed: v,
             desired,
-        } => {
-            let c = center_of(center);
-            let (w, h) = (width.0, height.0);
-            let pts = spaced_points(n.0, min_spacing.map_or(d_sep, |s| s.0), rng, field, |rng| {
-                c + Vec2::new(rng.range(-w / 2.0, w / 2.0), rng.range(-h / 2.0, h / 2.0))
-            })?;
-            let desired = pick(desired);
-            for p in pts {
-                let hd = heading_by(heading.unwrap_or(HeadingRule::Random), p, c, rng);
-                push(
-                    state(p, hd, speed.map_or(1.0, |s| s.0), field)?,
-                    &desired,
-                    c,
-                );
-            }
-        }
+        } => Generator::RandomBox {
+            n: n.0,
+            width: width.0,
+            height: height.0,
+            center: center(c),
+            min_spacing: spacing(min_spacing),
+            heading: heading.unwrap_or(HeadingRule::Random),
+            speed: speed(v),
+            desired: plan(desired),
+        },
         GeneratorSpec::Density {
             count,
             neighbours,
             range,
-            speed,
+            speed: v,
             desired,
-        } => {
-            // Expected neighbours k within range R: density ρ = k / (π R²); side² = N / ρ.
-            let k = neighbours.map_or(10.0, |v| v.0);
-            let r = range.map_or(10.0, |v| v.0);
-            let side = (count.0 as f64 * PI * r * r / k).sqrt();
-            let desired = pick(desired);
-            for _ in 0..count.0 {
-                let p = Vec2::new(rng.range(0.0, side), rng.range(0.0, side));
-                let h = rng.range(0.0, TAU);
-                push(
-                    state(p, h, speed.map_or(1.0, |s| s.0), field)?,
-                    &desired,
-                    Vec2::new(side / 2.0, side / 2.0),
-                );
-            }
-        }
+        } => Generator::Density {
+            count: count.0,
+            neighbours: neighbours.map_or(10.0, |v| v.0),
+            range: range.map_or(10.0, |v| v.0),
+            speed: speed(v),
+            desired: plan(desired),
+        },
         GeneratorSpec::CrossingFlows {
             flows,
             per_flow,
             spacing,
             distance,
-            speed,
+            speed: v,
             desired,
         } => {
             if flows.0 != 2 && flows.0 != 4 {
                 return Err(SimError::invalid(
-                    format!("{field}.flows"),
+                    format!("generate[{k}].flows"),
                     format!("{} must be 2 or 4", flows.0),
                 ));
             }
-            let desired = pick(desired);
-            let step = TAU / flows.0 as f64 * if flows.0 == 2 { 0.5 } else { 1.0 };
-            for f in 0..flows.0 {
-                let from = f as f64 * step;
-                let dir = Vec2::from_angle(from);
-                for k in 0..per_flow.0 {
-                    let p = dir * (distance.0 + k as f64 * spacing.0);
-                    push(
-                        state(p, from + PI, speed.map_or(1.0, |s| s.0), field)?,
-                        &desired,
-                        Vec2::ZERO,
-                    );
-                }
+            Generator::CrossingFlows {
+                flows: flows.0,
+                per_flow: per_flow.0,
+                spacing: spacing.0,
+                distance: distance.0,
+                speed: speed(v),
+                desired: plan(desired),
             }
         }
         GeneratorSpec::HeadOn {
             separation,
             offset,
-            speed,
+            speed: v,
             desired,
-        } => {
-            let desired = pick(desired);
-            let v = speed.map_or(1.0, |s| s.0);
-            let half = separation.0 / 2.0;
-            let off = offset.map_or(0.0, |o| o.0);
-            push(
-                state(Vec2::new(-half, 0.0), 0.0, v, field)?,
-                &desired,
-                Vec2::ZERO,
-            );
-            push(
-                state(Vec2::new(half, off), PI, v, field)?,
-                &desired,
-                Vec2::ZERO,
-            );
-        }
+        } => Generator::HeadOn {
+            separation: separation.0,
+            offset: offset.map_or(0.0, |o| o.0),
+            speed: speed(v),
+            desired: plan(desired),
+        },
         GeneratorSpec::Overtaking {
             separation,
             fast_speed,
             slow_speed,
             offset,
             desired,
-        } => {
-            let desired = pick(desired);
-            let off = offset.map_or(0.0, |o| o.0);
-            push(
-                state(Vec2::new(0.0, 0.0), 0.0, fast_speed.0, field)?,
-                &desired,
-                Vec2::ZERO,
-            );
-            push(
-                state(Vec2::new(separation.0, off), 0.0, slow_speed.0, field)?,
-                &desired,
-                Vec2::ZERO,
-            );
-        }
+        } => Generator::Overtaking {
+            separation: separation.0,
+            fast_speed: fast_speed.0,
+            slow_speed: slow_speed.0,
+            offset: offset.map_or(0.0, |o| o.0),
+            desired: plan(desired),
+        },
         GeneratorSpec::RandomConflicted {
             n,
             radius,
             jitter,
-            speed,
+            speed: v,
             desired,
-        } => {
-            let desired = pick(desired);
-            let v = speed.map_or(1.0, |s| s.0);
-            let j = jitter.map_or(0.35, |j| j.0);
-            for attempt in 0..200_000 {
-                let mut states = Vec::with_capacity(n.0);
-                for _ in 0..n.0 {
-                    let rad = radius.0 * (0.5 + 0.5 * rng.unit());
-                    let p = Vec2::from_angle(rng.range(0.0, TAU)) * rad;
-                    let h = bearing(p, Vec2::ZERO) + rng.range(-j, j);
-                    states.push(state(p, h, v, field)?);
-                }
-                let ok = (0..n.0).all(|a| {
-                    (a + 1..n.0)
-                        .all(|b| Relative::between(&states[a], &states[b]).is_conflict(d_sep))
-                });
-                if ok {
-                    for s in states {
-                        push(s, &desired, Vec2::ZERO);
-                    }
-                    return Ok(());
-                }
-                if attempt == 199_999 {
-                    break;
-                }
-            }
-            return Err(SimError::invalid(
-                field,
-                format!(
-                    "no draw put all {} vehicles in mutual conflict; lower n or raise radius",
-                    n.0
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
-fn heading_by(rule: HeadingRule, p: Vec2, center: Vec2, rng: &mut SplitMix64) -> f64 {
-    match rule {
-        HeadingRule::Inward => bearing(p, center),
-        HeadingRule::Random => rng.range(0.0, TAU),
-    }
+        } => Generator::RandomConflicted {
+            n: n.0,
+            radius: radius.0,
+            jitter: jitter.map_or(0.35, |j| j.0),
+            speed: speed(v),
+            desired: plan(desired),
+        },
+    })
 }

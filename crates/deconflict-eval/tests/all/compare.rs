@@ -450,3 +450,33 @@ fn committed_campaign_files_are_valid() {
     }
     assert!(checked >= 5, "only {checked} campaign files found");
 }
+
+/// A campaign builds each scenario as a value; the text `--print-scenario` shows parses back
+/// to the same scenario (vehicles, generators, settings, seed), for every family of every
+/// committed campaign at its smallest size and first seed (and a second seed), so that
+/// `deconflict run` on the printed text flies exactly the campaign's run.
+#[test]
+fn printed_campaign_scenarios_parse_to_the_built_ones() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../campaigns");
+    let registry = deconflict_sim::Registry::laws();
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let campaign = Campaign::load(&path).unwrap();
+        for (f, family) in campaign.families.iter().enumerate() {
+            let n = family.sizes[0];
+            for seed in [0, 7] {
+                let built = campaign.scenario(f, n, seed).unwrap();
+                let text = campaign.scenario_text(f, n, seed).unwrap();
+                let parsed = deconflict_sim::Scenario::parse(&text, "unused", &registry)
+                    .unwrap_or_else(|e| panic!("{}: {e}\n{text}", path.display()));
+                assert_eq!(parsed, built, "{} family {}", path.display(), family.name);
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 20, "{checked} scenarios checked");
+}
