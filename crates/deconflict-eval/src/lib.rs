@@ -9,20 +9,14 @@
 
 pub mod bench;
 mod campaign;
-mod compare;
 mod paper;
 mod results;
+mod runner;
 mod summary;
 
 pub use campaign::{
     circle_radius, Campaign, CampaignFile, CampaignParams, Family, FamilyKind, FamilySpec, Method,
     MethodKind, RunSpec, VariantSpec, BUILT_IN_METHODS,
-};
-pub use compare::{
-    merge_dirs, read_results, read_timings, results_header, row_line, run_campaign, run_one,
-    timings_markdown, write_summary, CampaignOutcome, Progress, RunOutput, Shard, TimingRow,
-    CAMPAIGN_FILE, RESULTS_FILE, SHARD_FILE, STALL_PROGRESS, STALL_WINDOW, SUMMARY_FILE,
-    TIMINGS_FILE, TIMINGS_SUMMARY_FILE,
 };
 pub use deconflict_baselines::registry;
 pub use paper::{
@@ -31,6 +25,12 @@ pub use paper::{
     RunEvidence, SeedRun,
 };
 pub use results::ResultRow;
+pub use runner::{
+    merge_dirs, read_results, read_timings, results_header, row_line, run_campaign, run_one,
+    timings_markdown, write_summary, CampaignOutcome, Progress, RunOutput, Shard, TimingRow,
+    CAMPAIGN_FILE, RESULTS_FILE, SHARD_FILE, STALL_PROGRESS, STALL_WINDOW, SUMMARY_FILE,
+    TIMINGS_FILE, TIMINGS_SUMMARY_FILE,
+};
 pub use summary::{
     quantile, wilson_interval, GroupSummary, SizeSummary, Spread, Summary, DEEP, Z95,
 };

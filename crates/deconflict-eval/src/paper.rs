@@ -289,10 +289,13 @@ pub fn sweep_collision_note(seeds: &[SeedRun], d_min: f64) -> Option<String> {
     Some(note)
 }
 
+/// `t` as "1.23 s", or "never".
 fn secs(t: Option<f64>) -> String {
     t.map_or_else(|| "never".to_string(), |t| format!("{t:.2} s"))
 }
 
+/// Claim (b) on one run, Theorem 1: conflict-free from some instant on with no relapse, no
+/// collision, and a min separation of at least `d_sep`.
 fn safety(id: &'static str, source: &'static str, run: RunEvidence, d_sep: f64) -> Claim {
     let m = run.metrics;
     let min = m.min_separation().map(|s| s.distance);
@@ -323,10 +326,28 @@ fn safety(id: &'static str, source: &'static str, run: RunEvidence, d_sep: f64) 
 pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
     let p = runs.params;
     let sym = runs.symmetric;
-    let mut claims = Vec::new();
+    let d_min = theorem2_min_separation(runs.speed, p.u_max, p.d_sep).ok();
+    vec![
+        quarter_second(sym),
+        safety("b", "Sec. V, Fig. 5 (symmetric)", sym, p.d_sep),
+        safety("b", "Sec. V, Fig. 7 (random)", runs.random, p.d_sep),
+        seeds_stay_conflict_free(runs.seeds),
+        identical_controls(sym),
+        control_release(sym),
+        follows_desired(sym),
+        random_resolved_within_a_second(runs),
+        seeds_resolved_within_a_second(runs.seeds),
+        quasi_steady_state(runs),
+        theorem2_bound(runs, d_min),
+        head_on_never_collides(runs, d_min),
+    ]
+}
 
+/// Claim (a), Fig. 5: the symmetric run's first conflict-free instant, against
+/// [`QUARTER_SECOND_TOLERANCE`].
+fn quarter_second(sym: RunEvidence) -> Claim {
     let free = sym.metrics.first_conflict_free_time();
-    claims.push(Claim {
+    Claim {
         id: "a",
         source: "Sec. V, Fig. 5",
         claim: "after only a quarter-second all of the vehicles have attained a conflict-free \
@@ -334,12 +355,13 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
         measured: format!("first conflict-free instant {}", secs(free)),
         tolerance: format!("≤ {QUARTER_SECOND_TOLERANCE} s"),
         pass: free.is_some_and(|t| t <= QUARTER_SECOND_TOLERANCE),
-    });
+    }
+}
 
-    claims.push(safety("b", "Sec. V, Fig. 5 (symmetric)", sym, p.d_sep));
-    claims.push(safety("b", "Sec. V, Fig. 7 (random)", runs.random, p.d_sep));
-    let resolved: Vec<&SeedRun> = runs
-        .seeds
+/// Claim (b) over the seed sweep, Theorem 1: how many seeds become conflict-free and which
+/// of those relapse afterwards.
+fn seeds_stay_conflict_free(seeds: &[SeedRun]) -> Claim {
+    let resolved: Vec<&SeedRun> = seeds
         .iter()
         .filter(|r| r.first_conflict_free_time.is_some())
         .collect();
@@ -348,14 +370,14 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
         .filter(|r| r.relapses > 0)
         .map(|r| r.seed.to_string())
         .collect();
-    claims.push(Claim {
+    Claim {
         id: "b",
         source: "Sec. V, Theorem 1",
         claim: "(same claim, for the generator: once conflict-free, always conflict-free)",
         measured: format!(
             "{} of {} other seeds become conflict-free; {} of those relapse{}",
             resolved.len(),
-            runs.seeds.len(),
+            seeds.len(),
             relapsing.len(),
             if relapsing.is_empty() {
                 String::new()
@@ -368,10 +390,14 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
              {RELATIVE_SPEED_FLOOR:e} of the speeds count as 0)"
         ),
         pass: !resolved.is_empty() && relapsing.is_empty(),
-    });
+    }
+}
 
+/// Claim (c), Fig. 6: the largest spread of u across the symmetric run's vehicles, against
+/// [`IDENTICAL_U_TOLERANCE`].
+fn identical_controls(sym: RunEvidence) -> Claim {
     let spread = max_u_spread(sym.recording);
-    claims.push(Claim {
+    Claim {
         id: "c",
         source: "Fig. 6 caption",
         claim: "for this symmetric case all vehicles have identical control inputs",
@@ -381,10 +407,14 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
         ),
         tolerance: format!("≤ {IDENTICAL_U_TOLERANCE:e} rad/s"),
         pass: spread <= IDENTICAL_U_TOLERANCE,
-    });
+    }
+}
 
+/// Claim (d), Fig. 6: when vehicle 0's control first rises above [`RELEASE_THRESHOLD`]
+/// after [`RELEASE_AFTER`], against 8 ± [`RELEASE_TOLERANCE`] s.
+fn control_release(sym: RunEvidence) -> Claim {
     let release = control_release_time(sym.recording, 0, RELEASE_AFTER, RELEASE_THRESHOLD);
-    claims.push(Claim {
+    Claim {
         id: "d",
         source: "Sec. V, Fig. 6",
         claim: "the effect of the receding collision cones at about 8 seconds, when the control \
@@ -396,10 +426,16 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
         ),
         tolerance: format!("8 ± {RELEASE_TOLERANCE} s"),
         pass: release.is_some_and(|t| (t - 8.0).abs() <= RELEASE_TOLERANCE),
-    });
+    }
+}
 
+/// Claim (e), Fig. 6: the share of vehicle-instants with u = u_d once u_d changes sign
+/// (searched from the symmetric run's first conflict-free instant), against
+/// [`FOLLOW_SHARE`].
+fn follows_desired(sym: RunEvidence) -> Claim {
+    let free = sym.metrics.first_conflict_free_time();
     let follow = free.and_then(|t| follows_after_sign_change(sym.recording, t));
-    claims.push(Claim {
+    Claim {
         id: "e",
         source: "Sec. V, Fig. 6",
         claim: "once the desired control changes sign ... they are allowed to follow it",
@@ -418,10 +454,13 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
         },
         tolerance: format!("≥ {:.0} %", 100.0 * FOLLOW_SHARE),
         pass: follow.is_some_and(|(_, _, s)| s >= FOLLOW_SHARE),
-    });
+    }
+}
 
+/// Claim (f), Fig. 7, on our draw: the random run's first conflict-free instant, against 1 s.
+fn random_resolved_within_a_second(runs: &PaperRuns) -> Claim {
     let rand_free = runs.random.metrics.first_conflict_free_time();
-    claims.push(Claim {
+    Claim {
         id: "f",
         source: "Sec. V, Fig. 7",
         claim: "within one second all conflicts have been resolved",
@@ -432,9 +471,14 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
         ),
         tolerance: "≤ 1 s".into(),
         pass: rand_free.is_some_and(|t| t <= 1.0),
-    });
-    let mut times: Vec<f64> = runs
-        .seeds
+    }
+}
+
+/// Claim (f) over the seed sweep: how many seeds resolve within 1 s, the median and the
+/// slowest first conflict-free instant (never-resolved seeds count as ∞); passes on a
+/// median ≤ 1 s.
+fn seeds_resolved_within_a_second(seeds: &[SeedRun]) -> Claim {
+    let mut times: Vec<f64> = seeds
         .iter()
         .map(|r| r.first_conflict_free_time.unwrap_or(f64::INFINITY))
         .collect();
@@ -446,7 +490,7 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
         .copied()
         .filter(|t| t.is_finite())
         .fold(f64::NEG_INFINITY, f64::max);
-    claims.push(Claim {
+    Claim {
         id: "f",
         source: "Sec. V, Fig. 7",
         claim: "(same claim, for the generator rather than one draw)",
@@ -469,12 +513,18 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
         ),
         tolerance: "median ≤ 1 s".into(),
         pass: med.is_some_and(|m| m <= 1.0),
-    });
+    }
+}
 
+/// Claim (g), Fig. 9: the cyan vehicle's median min(γ⁺, γ⁻) once the random run is
+/// conflict-free ([`quasi_steady_gamma`]), against ε/2 ± [`GAMMA_TOLERANCE`].
+fn quasi_steady_state(runs: &PaperRuns) -> Claim {
+    let p = runs.params;
+    let rand_free = runs.random.metrics.first_conflict_free_time();
     let half = p.epsilon / 2.0;
     let rand_from = rand_free.unwrap_or(f64::INFINITY);
     let gamma = quasi_steady_gamma(runs.random.recording, runs.cyan, rand_from, p.epsilon);
-    claims.push(Claim {
+    Claim {
         id: "g",
         source: "Sec. V, Fig. 9",
         claim: "once a conflict-free state is achieved the controller causes a quasi-steady-state \
@@ -495,11 +545,15 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
             half * (1.0 + GAMMA_TOLERANCE)
         ),
         pass: gamma.is_some_and(|(g, _)| (g - half).abs() <= GAMMA_TOLERANCE * half),
-    });
+    }
+}
 
-    let d_min = theorem2_min_separation(runs.speed, p.u_max, p.d_sep).ok();
+/// Claim (h), eq. (40): Theorem 2's bound `d_min` for the paper's v, u_max, d_sep, against
+/// 2√3 within 1e-12.
+fn theorem2_bound(runs: &PaperRuns, d_min: Option<f64>) -> Claim {
+    let p = runs.params;
     let exact = 2.0 * 3f64.sqrt();
-    claims.push(Claim {
+    Claim {
         id: "h",
         source: "Theorem 2, eq. (40)",
         claim: "d_min = d_sep √(4v / (u_max d_sep) + 1); for v = 1, u_max = 1, d_sep = 2 that \
@@ -513,10 +567,16 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
         ),
         tolerance: format!("|d_min − 2√3| ≤ 1e-12 (2√3 = {exact:.12})"),
         pass: d_min.is_some_and(|d| (d - exact).abs() <= 1e-12),
-    });
+    }
+}
+
+/// Claim (h), Theorem 2: the head-on pair started beyond `d_min` — its closest approach and
+/// collisions, against min separation ≥ d_sep.
+fn head_on_never_collides(runs: &PaperRuns, d_min: Option<f64>) -> Claim {
+    let p = runs.params;
     let ho = runs.head_on.metrics;
     let ho_min = ho.min_separation().map(|s| s.distance);
-    claims.push(Claim {
+    Claim {
         id: "h",
         source: "Theorem 2",
         claim: "two vehicles initially separated by at least d_min never collide",
@@ -529,8 +589,7 @@ pub fn paper_claims(runs: &PaperRuns) -> Vec<Claim> {
         ),
         tolerance: format!("min separation ≥ d_sep = {}", p.d_sep),
         pass: ho.collisions().events == 0 && ho_min.is_some_and(|d| d >= p.d_sep),
-    });
-    claims
+    }
 }
 
 /// `REPORT.md`: the command that produced it, the table, and how each number was measured.

@@ -1,6 +1,6 @@
-//! Running a comparison campaign: every (method, family, n, seed) of a [`Campaign`] is one
-//! simulation, run on all cores (one run per worker, each run single-threaded inside), with
-//! one row per finished run appended to `DIR/results.csv`.
+//! The campaign runner: every (method, family, n, seed) of a [`Campaign`] (which `campaign`
+//! defines) is one simulation, run on all cores (one run per worker, each run
+//! single-threaded inside), with one row per finished run appended to `DIR/results.csv`.
 //!
 //! ```text
 //! DIR/campaign.toml   the campaign text (a resumed or merged campaign must match it)
@@ -44,7 +44,7 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use crate::campaign::{Campaign, RunSpec};
-use deconflict_sim::{write_whole, DesiredController, SimError, World};
+use deconflict_sim::{write_whole, DesiredController, Metrics, SimError, VehicleMetrics, World};
 
 use crate::results::ResultRow;
 
@@ -315,32 +315,9 @@ pub fn run_one(campaign: &Campaign, spec: &RunSpec) -> Result<RunOutput, SimErro
         .filter(|(_, (_, &c))| c)
         .map(|(i, (v, _))| (i, v))
         .collect();
-    let (collision_pairs, collision_events, time_in_collision, min_sep) = if tracker.mixed {
-        (
-            tracker.pairs.len(),
-            tracker.events,
-            tracker.time_inside,
-            tracker.min_separation.zip(tracker.min_separation_time),
-        )
-    } else {
-        let c = m.collisions();
-        (
-            c.pairs.len(),
-            c.events,
-            c.time_inside,
-            m.min_separation().map(|s| (s.distance, s.time)),
-        )
-    };
+    let (collision_pairs, collision_events, time_in_collision, min_sep) = pair_metrics(&tracker, m);
     let reached: Vec<f64> = coop.iter().filter_map(|(_, v)| v.time_to_goal).collect();
-    let stalled = coop
-        .iter()
-        .filter(|&&(i, v)| {
-            let vehicle = &world.vehicles()[i];
-            let now = vehicle.desired.progress(&vehicle.start, &world.states()[i]);
-            v.time_to_goal.is_none()
-                && matches!((now, tracker.progress_then[i]), (Some(a), Some(b)) if a - b < STALL_PROGRESS)
-        })
-        .count();
+    let stalled = stalled_count(&world, &tracker, &coop);
     let n = world.vehicles().len();
     let row = ResultRow {
         run: spec.index,
@@ -382,6 +359,42 @@ pub fn run_one(campaign: &Campaign, spec: &RunSpec) -> Result<RunOutput, SimErro
         seconds,
         control_calls: (n * (world.total_steps() + 1)) as u64,
     })
+}
+
+/// The pair metrics of a finished run, over the pairs with a cooperative member (module
+/// docs): colliding pairs, collision events, pair-seconds in collision and the closest
+/// approach (distance, time). From the tracker in mixed runs, else from the world's metrics.
+fn pair_metrics(tracker: &Tracker, m: &Metrics) -> (usize, usize, f64, Option<(f64, f64)>) {
+    if tracker.mixed {
+        (
+            tracker.pairs.len(),
+            tracker.events,
+            tracker.time_inside,
+            tracker.min_separation.zip(tracker.min_separation_time),
+        )
+    } else {
+        let c = m.collisions();
+        (
+            c.pairs.len(),
+            c.events,
+            c.time_inside,
+            m.min_separation().map(|s| (s.distance, s.time)),
+        )
+    }
+}
+
+/// How many of the cooperative vehicles `coop` (index, metrics) are stalled at the end of
+/// the run (module docs): goal not reached and progress over the last [`STALL_WINDOW`] below
+/// [`STALL_PROGRESS`].
+fn stalled_count(world: &World, tracker: &Tracker, coop: &[(usize, &VehicleMetrics)]) -> usize {
+    coop.iter()
+        .filter(|&&(i, v)| {
+            let vehicle = &world.vehicles()[i];
+            let now = vehicle.desired.progress(&vehicle.start, &world.states()[i]);
+            v.time_to_goal.is_none()
+                && matches!((now, tracker.progress_then[i]), (Some(a), Some(b)) if a - b < STALL_PROGRESS)
+        })
+        .count()
 }
 
 fn io_err(path: &Path) -> impl Fn(std::io::Error) -> SimError + '_ {
@@ -587,12 +600,155 @@ fn prepare_dir(
     Ok(rows)
 }
 
+/// The two appended files of a running campaign, and the results lines that wait for an
+/// earlier run.
 struct Writer {
     results: File,
     timings: File,
     pending: BTreeMap<usize, String>,
     next: usize,
     error: Option<SimError>,
+}
+
+impl Writer {
+    /// Appends `out`'s timings.csv line (in finishing order) and flushes.
+    fn write_timing(&mut self, out: &RunOutput) -> std::io::Result<()> {
+        let timing = line_of(&timing_row(out));
+        self.timings
+            .write_all(timing.as_bytes())
+            .and_then(|()| self.timings.flush())
+    }
+
+    /// Queues `line`, the results.csv line of the `k`-th run to do, then writes and flushes
+    /// every queued line whose turn has come, so the file stays a prefix of the run order.
+    /// Stops at the first write error.
+    fn write_results_in_order(&mut self, k: usize, line: String) -> std::io::Result<()> {
+        self.pending.insert(k, line);
+        while let Some(line) = self.pending.remove(&self.next) {
+            self.results
+                .write_all(line.as_bytes())
+                .and_then(|()| self.results.flush())?;
+            self.next += 1;
+        }
+        Ok(())
+    }
+}
+
+/// The timings.csv row of a finished run.
+fn timing_row(out: &RunOutput) -> TimingRow {
+    let r = &out.row;
+    TimingRow {
+        run: r.run,
+        method: r.method.clone(),
+        family: r.family.clone(),
+        n: r.n,
+        seed: r.seed,
+        control_calls: out.control_calls,
+        seconds: out.seconds,
+        ns_per_control_call: out.seconds * 1e9 / out.control_calls.max(1) as f64,
+    }
+}
+
+/// Opens `path` for appending; writes `header` first when the file is missing or empty.
+fn open_append(path: &Path, header: &str) -> Result<File, SimError> {
+    let fresh = std::fs::metadata(path).map_or(true, |m| m.len() == 0);
+    let mut f = OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .map_err(io_err(path))?;
+    if fresh {
+        writeln!(f, "{header}").map_err(io_err(path))?;
+    }
+    Ok(f)
+}
+
+/// The runs of the shard (all runs without one), and those of them not yet in `existing`:
+/// `(planned, todo)`, both in run order.
+fn plan_runs(
+    campaign: &Campaign,
+    shard: Option<Shard>,
+    existing: &[ResultRow],
+) -> (Vec<RunSpec>, Vec<RunSpec>) {
+    let done: BTreeSet<usize> = existing.iter().map(|r| r.run).collect();
+    let planned: Vec<RunSpec> = campaign
+        .runs()
+        .into_iter()
+        .filter(|r| shard.is_none_or(|s| s.owns(r.index)))
+        .collect();
+    let todo: Vec<RunSpec> = planned
+        .iter()
+        .filter(|r| !done.contains(&r.index))
+        .copied()
+        .collect();
+    (planned, todo)
+}
+
+/// The error of a run that failed, naming the run.
+fn run_error(campaign: &Campaign, spec: &RunSpec, e: &SimError) -> SimError {
+    let family = &campaign.families[spec.family].name;
+    let method = &campaign.methods[spec.method].name;
+    SimError::invalid(
+        format!(
+            "run {} ({method}, {family}, n = {}, seed {})",
+            spec.index, spec.n, spec.seed
+        ),
+        e.to_string(),
+    )
+}
+
+/// What the workers of [`run_campaign`] share: the runs to do, the next one to take, the
+/// writer, and the abort flag raised by the first error.
+struct Workers<'a> {
+    campaign: &'a Campaign,
+    todo: &'a [RunSpec],
+    results_path: &'a Path,
+    timings_path: &'a Path,
+    progress: &'a (dyn Fn(Progress<'_>) + Sync),
+    next: AtomicUsize,
+    abort: AtomicBool,
+    writer: Mutex<Writer>,
+}
+
+impl Workers<'_> {
+    /// One worker: takes the next run to do and runs it, until none is left or another
+    /// worker failed. A finished run's timing is written at once and its row in run order,
+    /// then progress is reported; the first error (of a run or a write) is kept and stops
+    /// every worker before its next run.
+    fn work(&self) {
+        loop {
+            if self.abort.load(Ordering::Relaxed) {
+                break;
+            }
+            let k = self.next.fetch_add(1, Ordering::Relaxed);
+            let Some(spec) = self.todo.get(k) else { break };
+            let result = run_one(self.campaign, spec);
+            let mut w = self.writer.lock().unwrap_or_else(|p| p.into_inner());
+            match result {
+                Ok(out) => {
+                    if let Err(e) = w.write_timing(&out) {
+                        w.error.get_or_insert(io_err(self.timings_path)(e));
+                        self.abort.store(true, Ordering::Relaxed);
+                    }
+                    if let Err(e) = w.write_results_in_order(k, row_line(&out.row)) {
+                        w.error.get_or_insert(io_err(self.results_path)(e));
+                        self.abort.store(true, Ordering::Relaxed);
+                    }
+                    drop(w);
+                    (self.progress)(Progress::Finished {
+                        run: spec,
+                        method: &self.campaign.methods[spec.method].name,
+                        family: &self.campaign.families[spec.family].name,
+                        seconds: out.seconds,
+                    });
+                }
+                Err(e) => {
+                    w.error.get_or_insert(run_error(self.campaign, spec, &e));
+                    self.abort.store(true, Ordering::Relaxed);
+                }
+            }
+        }
+    }
 }
 
 /// Runs the campaign (or one shard of it) into `dir`, skipping runs already there, on the
@@ -605,17 +761,7 @@ pub fn run_campaign(
 ) -> Result<CampaignOutcome, SimError> {
     let shard_text = shard.map_or_else(|| "all".to_string(), |s| s.to_string());
     let existing = prepare_dir(campaign, dir, &shard_text)?;
-    let done: BTreeSet<usize> = existing.iter().map(|r| r.run).collect();
-    let planned: Vec<RunSpec> = campaign
-        .runs()
-        .into_iter()
-        .filter(|r| shard.is_none_or(|s| s.owns(r.index)))
-        .collect();
-    let todo: Vec<RunSpec> = planned
-        .iter()
-        .filter(|r| !done.contains(&r.index))
-        .copied()
-        .collect();
+    let (planned, todo) = plan_runs(campaign, shard, &existing);
     progress(Progress::Planned {
         total: planned.len(),
         done: planned.len() - todo.len(),
@@ -623,18 +769,6 @@ pub fn run_campaign(
 
     let results_path = dir.join(RESULTS_FILE);
     let timings_path = dir.join(TIMINGS_FILE);
-    let open_append = |path: &Path, header: &str| -> Result<File, SimError> {
-        let fresh = std::fs::metadata(path).map_or(true, |m| m.len() == 0);
-        let mut f = OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(path)
-            .map_err(io_err(path))?;
-        if fresh {
-            writeln!(f, "{header}").map_err(io_err(path))?;
-        }
-        Ok(f)
-    };
     let writer = Mutex::new(Writer {
         results: open_append(&results_path, &results_header())?,
         timings: open_append(&timings_path, &header_of::<TimingRow>())?,
@@ -642,82 +776,26 @@ pub fn run_campaign(
         next: 0,
         error: None,
     });
-    let next = AtomicUsize::new(0);
-    let abort = AtomicBool::new(false);
-    let workers = rayon::current_num_threads().max(1).min(todo.len().max(1));
+    let workers = Workers {
+        campaign,
+        todo: &todo,
+        results_path: &results_path,
+        timings_path: &timings_path,
+        progress,
+        next: AtomicUsize::new(0),
+        abort: AtomicBool::new(false),
+        writer,
+    };
+    let threads = rayon::current_num_threads().max(1).min(todo.len().max(1));
     rayon::scope(|s| {
-        for _ in 0..workers {
-            s.spawn(|_| loop {
-                if abort.load(Ordering::Relaxed) {
-                    break;
-                }
-                let k = next.fetch_add(1, Ordering::Relaxed);
-                let Some(spec) = todo.get(k) else { break };
-                let result = run_one(campaign, spec);
-                let mut w = writer.lock().unwrap_or_else(|p| p.into_inner());
-                match result {
-                    Ok(out) => {
-                        let r = &out.row;
-                        let timing = line_of(&TimingRow {
-                            run: r.run,
-                            method: r.method.clone(),
-                            family: r.family.clone(),
-                            n: r.n,
-                            seed: r.seed,
-                            control_calls: out.control_calls,
-                            seconds: out.seconds,
-                            ns_per_control_call: out.seconds * 1e9
-                                / out.control_calls.max(1) as f64,
-                        });
-                        if let Err(e) = w
-                            .timings
-                            .write_all(timing.as_bytes())
-                            .and_then(|()| w.timings.flush())
-                        {
-                            w.error.get_or_insert(io_err(&timings_path)(e));
-                            abort.store(true, Ordering::Relaxed);
-                        }
-                        w.pending.insert(k, row_line(&out.row));
-                        while let Some(line) = {
-                            let n = w.next;
-                            w.pending.remove(&n)
-                        } {
-                            if let Err(e) = w
-                                .results
-                                .write_all(line.as_bytes())
-                                .and_then(|()| w.results.flush())
-                            {
-                                w.error.get_or_insert(io_err(&results_path)(e));
-                                abort.store(true, Ordering::Relaxed);
-                                break;
-                            }
-                            w.next += 1;
-                        }
-                        drop(w);
-                        progress(Progress::Finished {
-                            run: spec,
-                            method: &campaign.methods[spec.method].name,
-                            family: &campaign.families[spec.family].name,
-                            seconds: out.seconds,
-                        });
-                    }
-                    Err(e) => {
-                        let family = &campaign.families[spec.family].name;
-                        let method = &campaign.methods[spec.method].name;
-                        w.error.get_or_insert(SimError::invalid(
-                            format!(
-                                "run {} ({method}, {family}, n = {}, seed {})",
-                                spec.index, spec.n, spec.seed
-                            ),
-                            e.to_string(),
-                        ));
-                        abort.store(true, Ordering::Relaxed);
-                    }
-                }
-            });
+        for _ in 0..threads {
+            s.spawn(|_| workers.work());
         }
     });
-    let w = writer.into_inner().unwrap_or_else(|p| p.into_inner());
+    let w = workers
+        .writer
+        .into_inner()
+        .unwrap_or_else(|p| p.into_inner());
     if let Some(e) = w.error {
         return Err(e);
     }
