@@ -34,6 +34,105 @@ pub struct Settings {
     pub sensing_range: Option<f64>,
 }
 
+impl Settings {
+    /// Checks every setting, naming the field of the first bad one; the number of steps
+    /// the duration takes (Δt rounds it, at most 10⁹).
+    pub fn validate(&self) -> Result<usize, SimError> {
+        self.params
+            .validate()
+            .map_err(|e| SimError::law("params", e))?;
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return Err(SimError::invalid(
+                "dt",
+                format!("{} must be finite and > 0", self.dt),
+            ));
+        }
+        if !(self.duration.is_finite() && self.duration >= 0.0) {
+            return Err(SimError::invalid(
+                "duration",
+                format!("{} must be finite and >= 0", self.duration),
+            ));
+        }
+        if let Some(r) = self.sensing_range {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(SimError::invalid(
+                    "sensing_range",
+                    format!("{r} must be finite and > 0"),
+                ));
+            }
+        }
+        let steps_f = (self.duration / self.dt).round();
+        if steps_f > 1e9 {
+            return Err(SimError::invalid(
+                "duration",
+                "more than 1e9 steps".to_string(),
+            ));
+        }
+        Ok(steps_f as usize)
+    }
+}
+
+/// Checks the vehicles of a world with sensing range `range`: valid starts and radii,
+/// distinct ids, and a range no shorter than the widest pair separation (collisions are
+/// observed among sensed pairs).
+fn check_vehicles(vehicles: &[Vehicle], range: Option<f64>) -> Result<(), SimError> {
+    let mut ids = std::collections::HashSet::new();
+    for v in vehicles {
+        v.start
+            .validate()
+            .map_err(|e| SimError::law(format!("vehicle {}", v.id), e))?;
+        if !(v.radius.is_finite() && v.radius > 0.0) {
+            return Err(SimError::invalid(
+                format!("vehicle {}", v.id),
+                format!("radius = {} must be finite and > 0", v.radius),
+            ));
+        }
+        if !ids.insert(v.id) {
+            return Err(SimError::invalid(
+                "id",
+                format!("duplicate vehicle id {}", v.id),
+            ));
+        }
+    }
+    if let Some(r) = range {
+        // Collisions (Definition 1) are observed among sensed pairs, so a range below a
+        // pair's separation would leave collisions between vehicles out of range uncounted.
+        let (mut first, mut second) = (0.0f64, 0.0f64);
+        for v in vehicles {
+            if v.radius > first {
+                (first, second) = (v.radius, first);
+            } else if v.radius > second {
+                second = v.radius;
+            }
+        }
+        let widest = first + second;
+        if vehicles.len() >= 2 && r < widest {
+            return Err(SimError::invalid(
+                "sensing_range",
+                format!(
+                    "{r} is below the largest pair separation {widest} (sum of the two \
+                         largest radii): collisions between vehicles out of range would go \
+                         uncounted; use a range of at least {widest}"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The state of [`World::keep_spatial_order`].
+#[derive(Debug)]
+struct SpatialOrder {
+    /// Restore the spatial order during the run.
+    keep: bool,
+    /// Step of the last sort into spatial order (construction: 0).
+    sorted_at: usize,
+    /// The largest speed (speeds are constant).
+    fastest: f64,
+    /// How many times the storage order changed during the run.
+    reorders: u64,
+}
+
 /// A running simulation.
 ///
 /// Vehicles are identified by id; positions in [`World::vehicles`], [`World::states`] and
@@ -64,14 +163,8 @@ pub struct World {
     pair_d_sep: Option<f64>,
     /// Colliding-pair runs of this step: (first vehicle, worker, start, end).
     segments: Vec<(usize, usize, usize, usize)>,
-    /// Restore the spatial order during the run ([`World::keep_spatial_order`]).
-    keep_order: bool,
-    /// Step of the last sort into spatial order (construction: 0).
-    sorted_at: usize,
-    /// The largest speed (speeds are constant).
-    fastest: f64,
-    /// How many times the storage order changed during the run.
-    reorders: u64,
+    /// Keeping the storage order spatial as vehicles fly ([`World::keep_spatial_order`]).
+    order: SpatialOrder,
 }
 
 /// With a sensing range and more than one work item, vehicles are stored in grid-cell order
@@ -342,78 +435,8 @@ impl World {
         vehicles: Vec<Vehicle>,
         policy: Box<dyn Avoidance>,
     ) -> Result<Self, SimError> {
-        settings
-            .params
-            .validate()
-            .map_err(|e| SimError::law("params", e))?;
-        if !(settings.dt.is_finite() && settings.dt > 0.0) {
-            return Err(SimError::invalid(
-                "dt",
-                format!("{} must be finite and > 0", settings.dt),
-            ));
-        }
-        if !(settings.duration.is_finite() && settings.duration >= 0.0) {
-            return Err(SimError::invalid(
-                "duration",
-                format!("{} must be finite and >= 0", settings.duration),
-            ));
-        }
-        if let Some(r) = settings.sensing_range {
-            if !(r.is_finite() && r > 0.0) {
-                return Err(SimError::invalid(
-                    "sensing_range",
-                    format!("{r} must be finite and > 0"),
-                ));
-            }
-        }
-        let steps_f = (settings.duration / settings.dt).round();
-        if steps_f > 1e9 {
-            return Err(SimError::invalid(
-                "duration",
-                "more than 1e9 steps".to_string(),
-            ));
-        }
-        let mut ids = std::collections::HashSet::new();
-        for v in &vehicles {
-            v.start
-                .validate()
-                .map_err(|e| SimError::law(format!("vehicle {}", v.id), e))?;
-            if !(v.radius.is_finite() && v.radius > 0.0) {
-                return Err(SimError::invalid(
-                    format!("vehicle {}", v.id),
-                    format!("radius = {} must be finite and > 0", v.radius),
-                ));
-            }
-            if !ids.insert(v.id) {
-                return Err(SimError::invalid(
-                    "id",
-                    format!("duplicate vehicle id {}", v.id),
-                ));
-            }
-        }
-        if let Some(r) = settings.sensing_range {
-            // Collisions (Definition 1) are observed among sensed pairs, so a range below a
-            // pair's separation would leave collisions between vehicles out of range uncounted.
-            let (mut first, mut second) = (0.0f64, 0.0f64);
-            for v in &vehicles {
-                if v.radius > first {
-                    (first, second) = (v.radius, first);
-                } else if v.radius > second {
-                    second = v.radius;
-                }
-            }
-            let widest = first + second;
-            if vehicles.len() >= 2 && r < widest {
-                return Err(SimError::invalid(
-                    "sensing_range",
-                    format!(
-                        "{r} is below the largest pair separation {widest} (sum of the two \
-                         largest radii): collisions between vehicles out of range would go \
-                         uncounted; use a range of at least {widest}"
-                    ),
-                ));
-            }
-        }
+        let total_steps = settings.validate()?;
+        check_vehicles(&vehicles, settings.sensing_range)?;
         let vehicles = spatial_order(vehicles, settings.sensing_range);
         let states: Vec<VehicleState> = vehicles.iter().map(|v| v.start).collect();
         let pair_d_sep = vehicles.first().map(|v| v.radius).and_then(|r| {
@@ -428,17 +451,19 @@ impl World {
             policy,
             grid: Grid::new(),
             step_index: 0,
-            total_steps: steps_f as usize,
+            total_steps,
             metrics: Metrics::new(&vehicles),
             warnings: Vec::new(),
             workers: Mutex::new(Vec::new()),
             sensed: Vec::new(),
             pair_d_sep,
             segments: Vec::new(),
-            keep_order: false,
-            sorted_at: 0,
-            fastest: vehicles.iter().map(|v| v.start.speed).fold(0.0, f64::max),
-            reorders: 0,
+            order: SpatialOrder {
+                keep: false,
+                sorted_at: 0,
+                fastest: vehicles.iter().map(|v| v.start.speed).fold(0.0, f64::max),
+                reorders: 0,
+            },
             vehicles,
         };
         world.check_initial_separation();
@@ -546,9 +571,20 @@ impl World {
         if self.sort_due() {
             self.restore_spatial_order();
         }
+        self.sense_all();
+        let at = PairObservation {
+            t: self.time(),
+            dt: self.settings.dt,
+            last: self.step_index == self.total_steps,
+        };
+        self.decide_items(at)?;
+        self.combine_metrics(at);
+        Ok(())
+    }
+
+    /// Every vehicle as the others sense it, and the grid when a range is set.
+    fn sense_all(&mut self) {
         let n = self.states.len();
-        let t = self.time();
-        let dt = self.settings.dt;
         let params = self.settings.params;
         // Every vehicle as sensed, in vehicle order (sequential memory, parallel): one
         // sin_cos per vehicle rather than one per pair; meanwhile, the grid rebuild on
@@ -574,11 +610,12 @@ impl World {
         } else {
             rayon::join(|| rebuild_grid(grid), || for_each_chunk(sensed, direction));
         }
-        let at = PairObservation {
-            t,
-            dt,
-            last: self.step_index == self.total_steps,
-        };
+    }
+
+    /// Each vehicle's command and pair observations, in parallel work items.
+    fn decide_items(&mut self, at: PairObservation) -> Result<(), SimError> {
+        let n = self.states.len();
+        let params = self.settings.params;
         let ctx = StepContext {
             states: &self.states,
             sensed: &self.sensed,
@@ -624,9 +661,14 @@ impl World {
                     run_item(c * CHUNK, steps, accumulators, scan)
                 })?;
         }
+        Ok(())
+    }
+
+    /// The step's metrics from the items' sums and colliding pairs.
+    fn combine_metrics(&mut self, at: PairObservation) {
         // Colliding pairs in (i, j) order: each item's run is sorted, and items cover
         // increasing vehicle ranges, so ordering the runs by their first vehicle suffices.
-        let workers = lock(pool);
+        let workers = lock(&self.workers);
         self.segments.clear();
         for (k, w) in workers.iter().enumerate() {
             self.segments
@@ -641,7 +683,6 @@ impl World {
         drop(workers);
         self.metrics
             .observe_cross_track(&self.vehicles, &self.states);
-        Ok(())
     }
 
     /// Keeps the vehicles in spatial order during the run (off by default).
@@ -662,30 +703,30 @@ impl World {
     /// closest pair among equally close ones, cone edges at exactly equal directions).
     /// Smaller worlds and all-to-all sensing are never re-sorted.
     pub fn keep_spatial_order(&mut self, on: bool) {
-        self.keep_order = on;
+        self.order.keep = on;
     }
 
     /// How many times the storage order changed during the run (see
     /// [`World::keep_spatial_order`]).
     pub fn reorders(&self) -> u64 {
-        self.reorders
+        self.order.reorders
     }
 
     /// Steps between re-sorts: the time the fastest vehicle needs to cross one cell of side
     /// R. `None` where the world is never re-sorted.
     fn sort_interval(&self) -> Option<usize> {
         let range = self.settings.sensing_range?;
-        if !self.keep_order || self.states.len() <= CHUNK {
+        if !self.order.keep || self.states.len() <= CHUNK {
             return None;
         }
-        let steps = range / (self.fastest * self.settings.dt);
+        let steps = range / (self.order.fastest * self.settings.dt);
         // No motion (steps = ∞) never needs a re-sort; `as` saturates huge values.
         steps.is_finite().then(|| (steps as usize).max(1))
     }
 
     fn sort_due(&self) -> bool {
         self.sort_interval()
-            .is_some_and(|every| self.step_index >= self.sorted_at.saturating_add(every))
+            .is_some_and(|every| self.step_index >= self.order.sorted_at.saturating_add(every))
     }
 
     /// Re-sorts the vehicles by the grid cells of their current positions, with everything
@@ -709,8 +750,8 @@ impl World {
             metrics.swap_vehicles(a, b);
         });
         metrics.renumber_pairs(&new_position);
-        self.sorted_at = self.step_index;
-        self.reorders += 1;
+        self.order.sorted_at = self.step_index;
+        self.order.reorders += 1;
     }
 
     /// Flies every vehicle's command for Δt (exact arcs) and advances the clock.
