@@ -1,18 +1,19 @@
 //! `deconflict compare`: run (or resume, or merge) a comparison campaign with a progress bar,
 //! then write summary.md and the comparison figures. The logic is in `deconflict_eval`
-//! (campaign, runner, summary); this is argument handling, progress and figure data.
+//! (campaign, runner, summary, figure data); this is argument handling, progress and drawing.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 use deconflict_eval::{
-    merge_dirs, run_campaign, write_summary, Campaign, Progress, Summary, RESULTS_FILE,
-    SUMMARY_FILE, TIMINGS_SUMMARY_FILE,
+    comparison_figures, merge_dirs, run_campaign, write_summary, Campaign, PanelData, Progress,
+    SeriesKind, Summary, RESULTS_FILE, SUMMARY_FILE, TIMINGS_SUMMARY_FILE,
 };
 use deconflict_plot::{render_panels, Panel, PanelsFigure, Series, SeriesPoint, SeriesStyle};
 
 use crate::cli::CompareArgs;
+use crate::output::OutDir;
 use crate::{one_line, print_out, thread_pool};
 
 fn sim_err(e: deconflict_sim::SimError) -> anyhow::Error {
@@ -143,173 +144,56 @@ fn live_toml(live: &deconflict::Live) -> String {
     )
 }
 
-/// A y value (and optional error bar) of one (method, family, n).
-type SizeValue = dyn Fn(&deconflict_eval::SizeSummary) -> Option<(f64, Option<(f64, f64)>)>;
-
-/// Draws the comparison figures into `dir`; returns the files written.
+/// Draws the comparison figures ([`comparison_figures`]) into `dir`; returns the files written.
 fn figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>> {
-    let labels = &summary.methods;
+    let out = OutDir::create(dir)?;
     let mut written = Vec::new();
-    let mut draw = |stem: &str, title: &str, panels: Vec<Panel>, bar: &str, reference: &str| {
-        if panels.is_empty() {
-            return Ok::<(), anyhow::Error>(());
-        }
-        let path = dir.join(stem);
-        let figure = render_panels(&PanelsFigure {
-            title,
-            series_labels: labels,
+    for figure in comparison_figures(summary) {
+        let panels: Vec<Panel> = figure.panels.iter().map(panel).collect();
+        let rendered = render_panels(&PanelsFigure {
+            title: &figure.title,
+            series_labels: &figure.series_labels,
             panels: &panels,
-            error_bar_label: bar,
-            reference_label: reference,
+            error_bar_label: &figure.error_bar_label,
+            reference_label: &figure.reference_label,
         })
-        .with_context(|| format!("{}: cannot draw", path.display()))?;
-        for (ext, bytes) in [("svg", figure.svg.as_bytes()), ("png", &figure.png[..])] {
-            deconflict_sim::write_whole(&dir.join(format!("{stem}.{ext}")), bytes)?;
-        }
-        written.push(dir.join(format!("{stem}.png")));
-        written.push(dir.join(format!("{stem}.svg")));
-        Ok(())
-    };
+        .with_context(|| format!("{}: cannot draw", out.join(figure.stem).display()))?;
+        out.figure(figure.stem, &rendered)?;
+        written.push(out.join(&format!("{}.png", figure.stem)));
+        written.push(out.join(&format!("{}.svg", figure.stem)));
+    }
+    Ok(written)
+}
 
-    // Minimum separation: one ECDF per method, one panel per family.
-    let d_sep = summary.d_sep;
-    let hi = 2.5 * d_sep;
-    let ecdf_panels: Vec<Panel> = summary
-        .families
-        .iter()
-        .zip(&summary.min_separations)
-        .map(|((name, _, _), per_method)| Panel {
-            title: name.clone(),
-            x_label: "min separation".into(),
-            y_label: "fraction of runs ≤ x".into(),
-            x_range: Some((0.0, hi)),
-            y_range: Some((0.0, 1.02)),
-            reference_x: Some(d_sep),
-            series: per_method
-                .iter()
-                .enumerate()
-                .filter(|(_, v)| !v.is_empty())
-                .map(|(i, v)| {
-                    let mut v = v.clone();
-                    v.sort_by(f64::total_cmp);
-                    let n = v.len() as f64;
-                    let mut points = vec![SeriesPoint {
-                        x: 0.0,
-                        y: 0.0,
-                        y_err: None,
-                    }];
-                    points.extend(v.iter().enumerate().map(|(k, &x)| SeriesPoint {
-                        x: x.min(hi),
-                        y: (k + 1) as f64 / n,
-                        y_err: None,
-                    }));
-                    points.push(SeriesPoint {
-                        x: hi,
-                        y: 1.0,
-                        y_err: None,
-                    });
-                    Series {
-                        index: i,
-                        style: SeriesStyle::Steps,
-                        points,
-                    }
-                })
-                .collect(),
-            ..Panel::default()
-        })
-        .collect();
-    draw(
-        "min_separation",
-        &format!(
-            "Minimum separation per run ({}): distribution",
-            summary.campaign
-        ),
-        ecdf_panels,
-        "",
-        "d_sep",
-    )?;
-
-    // Against the number of vehicles: families with more than one size.
-    let by_n = |value: &SizeValue, y_label: &str, y_range: Option<(f64, f64)>| {
-        summary
-            .families
+/// The plot crate's panel for `p`.
+fn panel(p: &PanelData) -> Panel {
+    Panel {
+        title: p.title.clone(),
+        x_label: p.x_label.clone(),
+        y_label: p.y_label.clone(),
+        x_log: p.x_log,
+        x_range: p.x_range,
+        y_range: p.y_range,
+        reference_x: p.reference_x,
+        series: p
+            .series
             .iter()
-            .filter(|(_, _, sizes)| sizes.len() > 1)
-            .map(|(name, _, sizes)| Panel {
-                title: name.clone(),
-                x_label: "vehicles n".into(),
-                y_label: y_label.into(),
-                // A log axis only where the sizes span a wide range (its ticks are decades).
-                x_log: sizes.iter().max().copied().unwrap_or(1)
-                    >= 20 * sizes.iter().min().copied().unwrap_or(1),
-                y_range,
-                series: labels
+            .map(|s| Series {
+                index: s.method,
+                style: match s.kind {
+                    SeriesKind::Lines => SeriesStyle::Lines,
+                    SeriesKind::Steps => SeriesStyle::Steps,
+                },
+                points: s
+                    .points
                     .iter()
-                    .enumerate()
-                    .map(|(i, m)| Series {
-                        index: i,
-                        style: SeriesStyle::Lines,
-                        points: summary
-                            .sizes
-                            .iter()
-                            .filter(|z| z.family == *name && z.method == *m && z.runs > 0)
-                            .filter_map(|z| {
-                                value(z).map(|(y, y_err)| SeriesPoint {
-                                    x: z.n as f64,
-                                    y,
-                                    y_err,
-                                })
-                            })
-                            .collect(),
+                    .map(|q| SeriesPoint {
+                        x: q.x,
+                        y: q.y,
+                        y_err: q.y_err,
                     })
                     .collect(),
-                ..Panel::default()
             })
-            .collect::<Vec<Panel>>()
-    };
-    draw(
-        "collisions_vs_n",
-        &format!("Runs with a collision ({})", summary.campaign),
-        by_n(
-            &|z| {
-                Some((
-                    z.failures as f64 / z.runs as f64,
-                    Some((z.failure_ci.0, z.failure_ci.1)),
-                ))
-            },
-            "fraction of runs",
-            Some((0.0, 1.02)),
-        ),
-        "Wilson 95 % CI",
-        "",
-    )?;
-    draw(
-        "extra_path_vs_n",
-        &format!(
-            "Extra path per vehicle, median over runs ({})",
-            summary.campaign
-        ),
-        by_n(
-            &|z| z.extra_path.median.map(|m| (m, None)),
-            "extra path (units)",
-            None,
-        ),
-        "",
-        "",
-    )?;
-    draw(
-        "chattering_vs_n",
-        &format!(
-            "Sign changes of u per second, median over runs ({})",
-            summary.campaign
-        ),
-        by_n(
-            &|z| z.chattering.median.map(|m| (m, None)),
-            "sign changes / s",
-            None,
-        ),
-        "",
-        "",
-    )?;
-    Ok(written)
+            .collect(),
+    }
 }

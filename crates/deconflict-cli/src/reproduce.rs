@@ -5,7 +5,8 @@ use std::time::Instant;
 
 use anyhow::Result;
 use deconflict_eval::{
-    paper_claims, report_markdown, seed_sweep, sweep_collision_note, PaperRuns, RunEvidence,
+    paper_claims, report_markdown, seed_sweep, sweep_collision_note, Claim, PaperRuns, RunEvidence,
+    SeedRun,
 };
 use deconflict_sim::{world_bands, Recording, Registry, Scenario, SimError, World};
 
@@ -26,28 +27,83 @@ const OTHER_SEEDS: usize = 100;
 /// Runs `deconflict reproduce`.
 pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     let command = command_line();
-    let symmetric = parse(SYMMETRIC, "paper_symmetric")?;
-    let random = parse(RANDOM, "paper_random")?;
-    let head_on = parse(HEAD_ON, "head_on")?;
-    let mut w_sym = world(&symmetric)?;
-    let mut w_rand = world(&random)?;
-    let mut w_head = world(&head_on)?;
+    let mut paper = load_embedded()?;
     let seeds: Vec<u64> = (0..)
-        .filter(|&s| s != random.seed)
+        .filter(|&s| s != paper.random.seed)
         .take(OTHER_SEEDS)
         .collect();
     let pool = thread_pool(args.threads.threads)?;
     let out = OutDir::create(&args.out)?;
 
     let started = Instant::now();
+    let sim = simulate(&pool, &mut paper, &seeds)?;
+    write_figures(&out, &paper, &sim)?;
+    let claims = write_report(&out, &command, &paper, &sim, &seeds)?;
+    let total = started.elapsed().as_secs_f64();
+    print_out(&outcome_text(
+        &out,
+        &claims,
+        &sim,
+        total,
+        pool.current_num_threads(),
+    ));
+    Ok(())
+}
+
+/// The embedded scenarios and their worlds (flown by [`simulate`]).
+struct Paper {
+    symmetric: Scenario,
+    random: Scenario,
+    w_sym: World,
+    w_rand: World,
+    w_head: World,
+}
+
+/// What [`simulate`] recorded.
+struct Simulated {
+    rec_sym: Recording,
+    rec_rand: Recording,
+    /// The cyan vehicle's conflict bands at every instant of the random run.
+    bands: Vec<Vec<(f64, f64)>>,
+    sweep: Vec<SeedRun>,
+    /// Wall-clock seconds of the simulations.
+    seconds: f64,
+    /// Integration steps of all runs.
+    steps: usize,
+}
+
+/// Parses the embedded scenarios and builds their worlds.
+fn load_embedded() -> Result<Paper> {
+    let symmetric = parse(SYMMETRIC, "paper_symmetric")?;
+    let random = parse(RANDOM, "paper_random")?;
+    let head_on = parse(HEAD_ON, "head_on")?;
+    Ok(Paper {
+        w_sym: world(&symmetric)?,
+        w_rand: world(&random)?,
+        w_head: world(&head_on)?,
+        symmetric,
+        random,
+    })
+}
+
+/// Flies the three runs (recording two, and the cyan vehicle's bands) and the seed sweep.
+fn simulate(pool: &rayon::ThreadPool, paper: &mut Paper, seeds: &[u64]) -> Result<Simulated> {
+    let started = Instant::now();
+    let Paper {
+        random,
+        w_sym,
+        w_rand,
+        w_head,
+        ..
+    } = paper;
     let (rec_sym, rec_rand, bands, sweep) = pool
         .install(|| -> Result<_, SimError> {
-            let mut rec_sym = Recording::new(&w_sym, 1);
+            let mut rec_sym = Recording::new(w_sym, 1);
             w_sym.run(|w| {
                 rec_sym.observe(w);
                 Ok(())
             })?;
-            let mut rec_rand = Recording::new(&w_rand, 1);
+            let mut rec_rand = Recording::new(w_rand, 1);
             let mut bands = Vec::new();
             w_rand.run(|w| {
                 rec_rand.observe(w);
@@ -55,90 +111,126 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
                 Ok(())
             })?;
             w_head.run(|_| Ok(()))?;
-            let sweep = seed_sweep(&random, &seeds)?;
+            let sweep = seed_sweep(random, seeds)?;
             Ok((rec_sym, rec_rand, bands, sweep))
         })
         .map_err(|e| anyhow::anyhow!("simulation failed: {}", one_line(&e.to_string())))?;
-    let simulated = started.elapsed().as_secs_f64();
+    let seconds = started.elapsed().as_secs_f64();
     let steps = w_sym.total_steps()
         + w_rand.total_steps()
         + w_head.total_steps()
         + sweep.len() * w_rand.total_steps();
+    Ok(Simulated {
+        rec_sym,
+        rec_rand,
+        bands,
+        sweep,
+        seconds,
+        steps,
+    })
+}
 
-    let params = symmetric.settings.params;
+/// Writes Figs. 5–9.
+fn write_figures(out: &OutDir, paper: &Paper, sim: &Simulated) -> Result<()> {
+    let params = paper.symmetric.settings.params;
     let radius = params.d_sep / 2.0;
-    let tracks_sym = figures::tracks(&w_sym, &rec_sym);
-    let tracks_rand = figures::tracks(&w_rand, &rec_rand);
+    let tracks_sym = figures::tracks(&paper.w_sym, &sim.rec_sym);
+    let tracks_rand = figures::tracks(&paper.w_rand, &sim.rec_rand);
     figures::trajectories(
-        &out,
+        out,
         "fig5",
         "Fig. 5: symmetric 6-vehicle collision avoidance",
         &tracks_sym,
         radius,
     )?;
     figures::controls(
-        &out,
+        out,
         "fig6",
         "Fig. 6: control input u and desired control u_d (symmetric)",
         &tracks_sym,
         params.u_max,
     )?;
     figures::trajectories(
-        &out,
+        out,
         "fig7",
         "Fig. 7: random 6-vehicle collision avoidance",
         &tracks_rand,
         radius,
     )?;
     figures::controls(
-        &out,
+        out,
         "fig8",
         "Fig. 8: control input u and desired control u_d (random)",
         &tracks_rand,
         params.u_max,
     )?;
     figures::bands(
-        &out,
+        out,
         "fig9",
         &format!(
             "Fig. 9: collision cones seen by the cyan vehicle ({})",
             tracks_rand[CYAN].label
         ),
-        &rec_rand.t,
-        &rec_rand.vehicles[CYAN].heading,
-        &bands,
+        &sim.rec_rand.t,
+        &sim.rec_rand.vehicles[CYAN].heading,
+        &sim.bands,
     )?;
+    Ok(())
+}
 
-    let head_start: Vec<_> = w_head.vehicles().iter().map(|v| v.start.position).collect();
+/// Checks the paper's claims against the runs and writes REPORT.md; returns the claims.
+fn write_report(
+    out: &OutDir,
+    command: &str,
+    paper: &Paper,
+    sim: &Simulated,
+    seeds: &[u64],
+) -> Result<Vec<Claim>> {
+    let params = paper.symmetric.settings.params;
+    let head_start: Vec<_> = paper
+        .w_head
+        .vehicles()
+        .iter()
+        .map(|v| v.start.position)
+        .collect();
     let runs = PaperRuns {
         params,
-        speed: w_sym.vehicles()[0].start.speed,
+        speed: paper.w_sym.vehicles()[0].start.speed,
         symmetric: RunEvidence {
-            recording: &rec_sym,
-            metrics: w_sym.metrics(),
+            recording: &sim.rec_sym,
+            metrics: paper.w_sym.metrics(),
         },
         random: RunEvidence {
-            recording: &rec_rand,
-            metrics: w_rand.metrics(),
+            recording: &sim.rec_rand,
+            metrics: paper.w_rand.metrics(),
         },
-        random_seed: random.seed,
+        random_seed: paper.random.seed,
         cyan: CYAN,
-        seeds: &sweep,
+        seeds: &sim.sweep,
         head_on: RunEvidence {
             recording: &Recording::default(),
-            metrics: w_head.metrics(),
+            metrics: paper.w_head.metrics(),
         },
         head_on_separation: (head_start[1] - head_start[0]).length(),
     };
     let claims = paper_claims(&runs);
-    let mut notes = notes(&symmetric, &random, &seeds, &w_sym);
+    let mut notes = notes(&paper.symmetric, &paper.random, seeds, &paper.w_sym);
     let d_min =
         deconflict::bounds::theorem2_min_separation(runs.speed, params.u_max, params.d_sep)?;
-    notes.extend(sweep_collision_note(&sweep, d_min));
-    let report = report_markdown(&command, &claims, &notes);
+    notes.extend(sweep_collision_note(&sim.sweep, d_min));
+    let report = report_markdown(command, &claims, &notes);
     out.write("REPORT.md", report.as_bytes())?;
-    let total = started.elapsed().as_secs_f64();
+    Ok(claims)
+}
 
+/// What `reproduce` prints: the claims' verdicts, the files written and the timings.
+fn outcome_text(
+    out: &OutDir,
+    claims: &[Claim],
+    sim: &Simulated,
+    total: f64,
+    threads: usize,
+) -> String {
     let passed = claims.iter().filter(|c| c.pass).count();
     let mut text = String::new();
     let _ = writeln!(
@@ -147,7 +239,7 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
         claims.len(),
         out.join("REPORT.md").display()
     );
-    for c in &claims {
+    for c in claims {
         let _ = writeln!(
             text,
             "  ({}) {:4}  {}  [tolerance: {}]",
@@ -164,13 +256,13 @@ pub fn reproduce(args: &ReproduceArgs) -> Result<()> {
     );
     let _ = writeln!(
         text,
-        "  simulated {} runs ({steps} steps) in {simulated:.2} s ({:.0} steps/s, {} threads); {total:.2} s in all",
-        3 + sweep.len(),
-        steps as f64 / simulated.max(1e-9),
-        pool.current_num_threads()
+        "  simulated {} runs ({} steps) in {:.2} s ({:.0} steps/s, {threads} threads); {total:.2} s in all",
+        3 + sim.sweep.len(),
+        sim.steps,
+        sim.seconds,
+        sim.steps as f64 / sim.seconds.max(1e-9),
     );
-    print_out(&text);
-    Ok(())
+    text
 }
 
 fn parse(text: &str, name: &str) -> Result<Scenario> {

@@ -2,13 +2,15 @@
 //!
 //! How well the law works, measured: Monte Carlo comparison campaigns of every registered
 //! method on seeded scenario families (`campaign` defines them, `runner` runs them sharded
-//! and resumable, `summary` aggregates them), the paper's claims checked against fresh runs
-//! (`paper`), and the benchmarks behind `deconflict bench`.
+//! and resumable, `summary` aggregates them, `figure_data` turns a summary into the
+//! comparison figures' data), the paper's claims checked against fresh runs (`paper`), and
+//! the benchmarks behind `deconflict bench`.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod bench;
 mod campaign;
+mod figure_data;
 mod paper;
 mod results;
 mod runner;
@@ -19,6 +21,9 @@ pub use campaign::{
     MethodKind, RunSpec, VariantSpec, BUILT_IN_METHODS,
 };
 pub use deconflict_baselines::registry;
+pub use figure_data::{
+    comparison_figures, ecdf_points, FigureData, PanelData, PointData, SeriesData, SeriesKind,
+};
 pub use paper::{
     control_release_time, follows_after_sign_change, max_u_spread, paper_claims,
     quasi_steady_gamma, report_markdown, seed_sweep, sweep_collision_note, Claim, PaperRuns,
