@@ -1127,34 +1127,7 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
             min_radius,
             jitter,
         } => {
-            let spacing = spacing.map_or(3.0, |v| v.0);
-            if spacing < d_sep {
-                return Err(SimError::invalid(
-                    "spacing",
-                    format!("{spacing} must be at least d_sep = {d_sep}"),
-                ));
-            }
-            let min_radius = min_radius.map_or(10.0, |v| v.0);
-            let jitter = fraction("jitter", *jitter, 0.0)?;
-            let sizes = sizes_of(sizes)?;
-            for &n in &sizes {
-                // Neighbours start at least a chord of (1 − jitter) angular steps apart.
-                let r = circle_radius(n, spacing, min_radius);
-                let chord = 2.0 * r * (0.5 * (1.0 - jitter) * TAU / n as f64).sin();
-                if chord < d_sep {
-                    return Err(SimError::invalid(
-                        "jitter",
-                        format!(
-                            "{jitter} lets neighbours start {chord:.3} apart at n = {n}, closer than d_sep = {d_sep}"
-                        ),
-                    ));
-                }
-            }
-            let kind = FamilyKind::CircleSwap {
-                spacing,
-                min_radius,
-                jitter,
-            };
+            let (sizes, kind) = circle_swap(sizes, *spacing, *min_radius, *jitter, d_sep)?;
             (name, sizes, seed_count(seeds), duration, kind)
         }
         FamilySpec::RandomDisc {
@@ -1167,25 +1140,13 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
             min_spacing,
             non_cooperative_fraction,
         } => {
-            let kind = FamilyKind::RandomDisc {
-                radius: radius.map_or(25.0, |v| v.0),
-                jitter: jitter.map_or(0.3, |v| v.0),
-                min_spacing: {
-                    let m = min_spacing.map_or(1.5 * d_sep, |v| v.0);
-                    if m < d_sep {
-                        return Err(SimError::invalid(
-                            "min_spacing",
-                            format!("{m} must be at least d_sep = {d_sep}"),
-                        ));
-                    }
-                    m
-                },
-                non_cooperative_fraction: fraction(
-                    "non_cooperative_fraction",
-                    *non_cooperative_fraction,
-                    0.0,
-                )?,
-            };
+            let kind = random_disc(
+                *radius,
+                *jitter,
+                *min_spacing,
+                *non_cooperative_fraction,
+                d_sep,
+            )?;
             (name, sizes_of(sizes)?, seed_count(seeds), duration, kind)
         }
         FamilySpec::CrossingFlows {
@@ -1198,36 +1159,7 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
             distance,
             jitter,
         } => {
-            if flows.0 != 2 && flows.0 != 4 {
-                return Err(SimError::invalid(
-                    "flows",
-                    format!("{} must be 2 or 4", flows.0),
-                ));
-            }
-            let sizes = sizes_of(sizes)?;
-            if let Some(n) = sizes.iter().find(|&&n| n % flows.0 != 0) {
-                return Err(SimError::invalid(
-                    "sizes",
-                    format!("{n} is not a multiple of flows = {}", flows.0),
-                ));
-            }
-            let spacing = spacing.map_or(5.0, |v| v.0);
-            let jitter = jitter.map_or(1.0, |v| v.0);
-            if spacing - 2.0 * jitter < d_sep {
-                return Err(SimError::invalid(
-                    "jitter",
-                    format!(
-                        "spacing − 2·jitter = {} must be at least d_sep = {d_sep}",
-                        spacing - 2.0 * jitter
-                    ),
-                ));
-            }
-            let kind = FamilyKind::CrossingFlows {
-                flows: flows.0,
-                spacing,
-                distance: distance.map_or(12.0, |v| v.0),
-                jitter,
-            };
+            let (sizes, kind) = crossing_flows(sizes, *flows, *spacing, *distance, *jitter, d_sep)?;
             (name, sizes, seed_count(seeds), duration, kind)
         }
         FamilySpec::HeadOn {
@@ -1252,20 +1184,7 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
             slow_speed,
             max_offset,
         } => {
-            let fast = fast_speed.map_or(1.5, |v| v.0);
-            let slow = slow_speed.map_or(0.7, |v| v.0);
-            if fast <= slow {
-                return Err(SimError::invalid(
-                    "fast_speed",
-                    format!("{fast} must exceed slow_speed = {slow}"),
-                ));
-            }
-            let kind = FamilyKind::Overtaking {
-                separation: separation.map_or(8.0, |v| v.0),
-                fast_speed: fast,
-                slow_speed: slow,
-                max_offset: max_offset.map_or(1.5, |v| v.0),
-            };
+            let kind = overtaking(*separation, *fast_speed, *slow_speed, *max_offset)?;
             (name, vec![2], seed_count(seeds), duration, kind)
         }
         FamilySpec::RandomConflicted {
@@ -1283,21 +1202,7 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
             (name, sizes_of(sizes)?, seed_count(seeds), duration, kind)
         }
     };
-    let seed_free = match kind {
-        FamilyKind::CircleSwap { jitter, .. } => jitter == 0.0,
-        FamilyKind::HeadOn { max_offset, .. } | FamilyKind::Overtaking { max_offset, .. } => {
-            max_offset == 0.0
-        }
-        _ => false,
-    };
-    if seed_free && seeds > 1 {
-        return Err(SimError::invalid(
-            "seeds",
-            format!(
-                "{seeds} seeds of a family that does not depend on the seed (no jitter or offset): set seeds = 1"
-            ),
-        ));
-    }
+    check_seeds(&kind, seeds)?;
     let name = name.clone().unwrap_or_else(|| kind.kind_name().to_string());
     if !valid_name(&name) {
         return Err(SimError::invalid(
@@ -1312,4 +1217,158 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
         duration: duration.map(|d| d.0),
         kind,
     })
+}
+
+/// A circle-swap family and its sizes: spacing ≥ d_sep, and a jitter that keeps neighbours
+/// ≥ d_sep apart at every size (checked in the file's order of fields).
+fn circle_swap(
+    sizes: &[Count],
+    spacing: Option<Positive>,
+    min_radius: Option<Positive>,
+    jitter: Option<NonNegative>,
+    d_sep: f64,
+) -> Result<(Vec<usize>, FamilyKind), SimError> {
+    let spacing = spacing.map_or(3.0, |v| v.0);
+    if spacing < d_sep {
+        return Err(SimError::invalid(
+            "spacing",
+            format!("{spacing} must be at least d_sep = {d_sep}"),
+        ));
+    }
+    let min_radius = min_radius.map_or(10.0, |v| v.0);
+    let jitter = fraction("jitter", jitter, 0.0)?;
+    let sizes = sizes_of(sizes)?;
+    for &n in &sizes {
+        // Neighbours start at least a chord of (1 − jitter) angular steps apart.
+        let r = circle_radius(n, spacing, min_radius);
+        let chord = 2.0 * r * (0.5 * (1.0 - jitter) * TAU / n as f64).sin();
+        if chord < d_sep {
+            return Err(SimError::invalid(
+                "jitter",
+                format!(
+                    "{jitter} lets neighbours start {chord:.3} apart at n = {n}, closer than d_sep = {d_sep}"
+                ),
+            ));
+        }
+    }
+    let kind = FamilyKind::CircleSwap {
+        spacing,
+        min_radius,
+        jitter,
+    };
+    Ok((sizes, kind))
+}
+
+/// A random-disc family: starts and goals at least `min_spacing` ≥ d_sep apart.
+fn random_disc(
+    radius: Option<Positive>,
+    jitter: Option<NonNegative>,
+    min_spacing: Option<Positive>,
+    non_cooperative_fraction: Option<NonNegative>,
+    d_sep: f64,
+) -> Result<FamilyKind, SimError> {
+    let min_spacing = min_spacing.map_or(1.5 * d_sep, |v| v.0);
+    if min_spacing < d_sep {
+        return Err(SimError::invalid(
+            "min_spacing",
+            format!("{min_spacing} must be at least d_sep = {d_sep}"),
+        ));
+    }
+    Ok(FamilyKind::RandomDisc {
+        radius: radius.map_or(25.0, |v| v.0),
+        jitter: jitter.map_or(0.3, |v| v.0),
+        min_spacing,
+        non_cooperative_fraction: fraction(
+            "non_cooperative_fraction",
+            non_cooperative_fraction,
+            0.0,
+        )?,
+    })
+}
+
+/// A crossing-flows family and its sizes: 2 or 4 flows dividing every size, spaced ≥ d_sep
+/// despite jitter.
+fn crossing_flows(
+    sizes: &[Count],
+    flows: Count,
+    spacing: Option<Positive>,
+    distance: Option<Positive>,
+    jitter: Option<NonNegative>,
+    d_sep: f64,
+) -> Result<(Vec<usize>, FamilyKind), SimError> {
+    if flows.0 != 2 && flows.0 != 4 {
+        return Err(SimError::invalid(
+            "flows",
+            format!("{} must be 2 or 4", flows.0),
+        ));
+    }
+    let sizes = sizes_of(sizes)?;
+    if let Some(n) = sizes.iter().find(|&&n| n % flows.0 != 0) {
+        return Err(SimError::invalid(
+            "sizes",
+            format!("{n} is not a multiple of flows = {}", flows.0),
+        ));
+    }
+    let spacing = spacing.map_or(5.0, |v| v.0);
+    let jitter = jitter.map_or(1.0, |v| v.0);
+    if spacing - 2.0 * jitter < d_sep {
+        return Err(SimError::invalid(
+            "jitter",
+            format!(
+                "spacing − 2·jitter = {} must be at least d_sep = {d_sep}",
+                spacing - 2.0 * jitter
+            ),
+        ));
+    }
+    let kind = FamilyKind::CrossingFlows {
+        flows: flows.0,
+        spacing,
+        distance: distance.map_or(12.0, |v| v.0),
+        jitter,
+    };
+    Ok((sizes, kind))
+}
+
+/// An overtaking family: the trailing vehicle faster than the leading one.
+fn overtaking(
+    separation: Option<Positive>,
+    fast_speed: Option<Positive>,
+    slow_speed: Option<Positive>,
+    max_offset: Option<NonNegative>,
+) -> Result<FamilyKind, SimError> {
+    let fast = fast_speed.map_or(1.5, |v| v.0);
+    let slow = slow_speed.map_or(0.7, |v| v.0);
+    if fast <= slow {
+        return Err(SimError::invalid(
+            "fast_speed",
+            format!("{fast} must exceed slow_speed = {slow}"),
+        ));
+    }
+    Ok(FamilyKind::Overtaking {
+        separation: separation.map_or(8.0, |v| v.0),
+        fast_speed: fast,
+        slow_speed: slow,
+        max_offset: max_offset.map_or(1.5, |v| v.0),
+    })
+}
+
+/// More than one seed of a family that does not depend on the seed would run one scenario
+/// several times: refused.
+fn check_seeds(kind: &FamilyKind, seeds: u64) -> Result<(), SimError> {
+    let seed_free = match *kind {
+        FamilyKind::CircleSwap { jitter, .. } => jitter == 0.0,
+        FamilyKind::HeadOn { max_offset, .. } | FamilyKind::Overtaking { max_offset, .. } => {
+            max_offset == 0.0
+        }
+        _ => false,
+    };
+    if seed_free && seeds > 1 {
+        return Err(SimError::invalid(
+            "seeds",
+            format!(
+                "{seeds} seeds of a family that does not depend on the seed (no jitter or offset): set seeds = 1"
+            ),
+        ));
+    }
+    Ok(())
 }
