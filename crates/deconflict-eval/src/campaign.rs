@@ -932,87 +932,7 @@ fn prefix(e: SimError, at: &str) -> SimError {
 fn resolve_methods(file: &CampaignFile, params: &Params) -> Result<Vec<Method>, SimError> {
     let mut variants: Vec<Method> = Vec::new();
     for (k, v) in file.variant.iter().enumerate() {
-        let m = match v {
-            VariantSpec::DeconflictLive {
-                name,
-                horizon,
-                near_field,
-                exit,
-                bias,
-                widening,
-            } => {
-                let spec = LiveSpec {
-                    horizon: *horizon,
-                    near_field: *near_field,
-                    exit: *exit,
-                    bias: *bias,
-                    widening: *widening,
-                };
-                Method {
-                    name: name.clone(),
-                    kind: MethodKind::DeconflictLive(
-                        spec.resolve(params, &format!("variant[{k}]"))?,
-                    ),
-                }
-            }
-            VariantSpec::Deconflict {
-                name,
-                right_fraction,
-            } => Method {
-                name: name.clone(),
-                kind: MethodKind::DeconflictAsymmetric {
-                    right_fraction: fraction(
-                        &format!("variant[{k}].right_fraction"),
-                        *right_fraction,
-                        0.5,
-                    )?,
-                },
-            },
-            VariantSpec::Orca {
-                name,
-                time_horizon,
-                heading_gain,
-                margin,
-            } => {
-                let d = Orca::default();
-                let orca = Orca {
-                    time_horizon: time_horizon.map_or(d.time_horizon, |v| v.0),
-                    heading_gain: heading_gain.map_or(d.heading_gain, |v| v.0),
-                };
-                let margin = margin.map_or(0.0, |v| v.0);
-                Method {
-                    name: name.clone(),
-                    kind: if margin > 0.0 {
-                        MethodKind::OrcaMargin { orca, margin }
-                    } else {
-                        MethodKind::Orca(orca)
-                    },
-                }
-            }
-            VariantSpec::Cbf {
-                name,
-                lookahead,
-                gamma,
-                share,
-            } => {
-                let d = Cbf::default();
-                let share = share.map_or(d.share, |v| v.0);
-                if share > 1.0 {
-                    return Err(SimError::invalid(
-                        format!("variant[{k}].share"),
-                        format!("{share} must be in (0, 1]"),
-                    ));
-                }
-                Method {
-                    name: name.clone(),
-                    kind: MethodKind::Cbf {
-                        lookahead: lookahead.map_or(d.lookahead, |v| v.0),
-                        gamma: gamma.map_or(d.gamma, |v| v.0),
-                        share,
-                    },
-                }
-            }
-        };
+        let m = resolve_variant(k, v, params)?;
         if !valid_name(&m.name) || BUILT_IN_METHODS.contains(&m.name.as_str()) {
             return Err(SimError::invalid(
                 format!("variant[{k}].name"),
@@ -1035,35 +955,7 @@ fn resolve_methods(file: &CampaignFile, params: &Params) -> Result<Vec<Method>, 
     }
     let mut methods: Vec<Method> = Vec::new();
     for (k, name) in file.methods.iter().enumerate() {
-        let kind = match name.as_str() {
-            "none" => MethodKind::None,
-            "deconflict" => MethodKind::Deconflict,
-            "deconflict-live" => {
-                MethodKind::DeconflictLive(LiveSpec::default().resolve(params, "deconflict-live")?)
-            }
-            "orca" => MethodKind::Orca(Orca::default()),
-            "cbf" => {
-                let d = Cbf::default();
-                MethodKind::Cbf {
-                    lookahead: d.lookahead,
-                    gamma: d.gamma,
-                    share: d.share,
-                }
-            }
-            "bands" => MethodKind::Bands,
-            other => match variants.iter().find(|v| v.name == other) {
-                Some(v) => v.kind,
-                None => {
-                    return Err(SimError::invalid(
-                        format!("methods[{k}]"),
-                        format!(
-                            "unknown method {other:?} (built-ins: {}; or a [[variant]] name)",
-                            BUILT_IN_METHODS.join(", ")
-                        ),
-                    ))
-                }
-            },
-        };
+        let kind = method_kind(k, name, &variants, params)?;
         if methods.iter().any(|m| m.name == *name) {
             return Err(SimError::invalid(
                 format!("methods[{k}]"),
@@ -1076,6 +968,128 @@ fn resolve_methods(file: &CampaignFile, params: &Params) -> Result<Vec<Method>, 
         });
     }
     Ok(methods)
+}
+
+/// `[[variant]]` entry `k` as a method, its parameters resolved and checked.
+fn resolve_variant(k: usize, v: &VariantSpec, params: &Params) -> Result<Method, SimError> {
+    Ok(match v {
+        VariantSpec::DeconflictLive {
+            name,
+            horizon,
+            near_field,
+            exit,
+            bias,
+            widening,
+        } => {
+            let spec = LiveSpec {
+                horizon: *horizon,
+                near_field: *near_field,
+                exit: *exit,
+                bias: *bias,
+                widening: *widening,
+            };
+            Method {
+                name: name.clone(),
+                kind: MethodKind::DeconflictLive(spec.resolve(params, &format!("variant[{k}]"))?),
+            }
+        }
+        VariantSpec::Deconflict {
+            name,
+            right_fraction,
+        } => Method {
+            name: name.clone(),
+            kind: MethodKind::DeconflictAsymmetric {
+                right_fraction: fraction(
+                    &format!("variant[{k}].right_fraction"),
+                    *right_fraction,
+                    0.5,
+                )?,
+            },
+        },
+        VariantSpec::Orca {
+            name,
+            time_horizon,
+            heading_gain,
+            margin,
+        } => {
+            let d = Orca::default();
+            let orca = Orca {
+                time_horizon: time_horizon.map_or(d.time_horizon, |v| v.0),
+                heading_gain: heading_gain.map_or(d.heading_gain, |v| v.0),
+            };
+            let margin = margin.map_or(0.0, |v| v.0);
+            Method {
+                name: name.clone(),
+                kind: if margin > 0.0 {
+                    MethodKind::OrcaMargin { orca, margin }
+                } else {
+                    MethodKind::Orca(orca)
+                },
+            }
+        }
+        VariantSpec::Cbf {
+            name,
+            lookahead,
+            gamma,
+            share,
+        } => {
+            let d = Cbf::default();
+            let share = share.map_or(d.share, |v| v.0);
+            if share > 1.0 {
+                return Err(SimError::invalid(
+                    format!("variant[{k}].share"),
+                    format!("{share} must be in (0, 1]"),
+                ));
+            }
+            Method {
+                name: name.clone(),
+                kind: MethodKind::Cbf {
+                    lookahead: lookahead.map_or(d.lookahead, |v| v.0),
+                    gamma: gamma.map_or(d.gamma, |v| v.0),
+                    share,
+                },
+            }
+        }
+    })
+}
+
+/// The kind of method `name` (entry `k` of `methods`): a built-in with its defaults, or one
+/// of `variants`.
+fn method_kind(
+    k: usize,
+    name: &str,
+    variants: &[Method],
+    params: &Params,
+) -> Result<MethodKind, SimError> {
+    Ok(match name {
+        "none" => MethodKind::None,
+        "deconflict" => MethodKind::Deconflict,
+        "deconflict-live" => {
+            MethodKind::DeconflictLive(LiveSpec::default().resolve(params, "deconflict-live")?)
+        }
+        "orca" => MethodKind::Orca(Orca::default()),
+        "cbf" => {
+            let d = Cbf::default();
+            MethodKind::Cbf {
+                lookahead: d.lookahead,
+                gamma: d.gamma,
+                share: d.share,
+            }
+        }
+        "bands" => MethodKind::Bands,
+        other => match variants.iter().find(|v| v.name == other) {
+            Some(v) => v.kind,
+            None => {
+                return Err(SimError::invalid(
+                    format!("methods[{k}]"),
+                    format!(
+                        "unknown method {other:?} (built-ins: {}; or a [[variant]] name)",
+                        BUILT_IN_METHODS.join(", ")
+                    ),
+                ))
+            }
+        },
+    })
 }
 
 fn valid_name(s: &str) -> bool {
