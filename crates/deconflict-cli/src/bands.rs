@@ -16,8 +16,15 @@ pub const HEADER: &str = "id,in_conflict,gamma_plus,gamma_minus,u,bands";
 pub fn bands(args: &BandsArgs, out: &mut impl Write) -> Result<()> {
     let rows =
         read_snapshot(&args.snapshot).map_err(|e| anyhow::anyhow!(one_line(&e.to_string())))?;
-    let params = Params::new(args.dsep, args.umax, args.eps, Saturation::Symmetric)
-        .context("invalid --dsep, --umax or --eps")?;
+    let params = Params {
+        d_sep: args.dsep,
+        u_max: args.umax,
+        epsilon: args.eps,
+        saturation: Saturation::Symmetric,
+        ..Params::default()
+    }
+    .validated()
+    .context("invalid --dsep, --umax or --eps")?;
     let result = snapshot_bands(&rows, params, args.sensing_range).map_err(|e| {
         anyhow::anyhow!("{}: {}", args.snapshot.display(), one_line(&e.to_string()))
     })?;

@@ -28,8 +28,8 @@ impl Saturation {
     };
 }
 
-/// Parameters of the avoidance law. Build with [`Params::new`] or start from
-/// [`Params::default`] (the paper's values) and call [`Params::validate`].
+/// Parameters of the avoidance law. Start from [`Params::default`] (the paper's values), set
+/// fields by name and call [`Params::validated`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Params {
@@ -64,22 +64,17 @@ impl Default for Params {
 }
 
 impl Params {
-    /// Validating constructor.
-    pub fn new(
-        d_sep: f64,
-        u_max: f64,
-        epsilon: f64,
-        saturation: Saturation,
-    ) -> Result<Self, Error> {
-        let params = Params {
-            d_sep,
-            u_max,
-            epsilon,
-            saturation,
-            live: Live::PAPER,
-        };
-        params.validate()?;
-        Ok(params)
+    /// The parameters if they are valid ([`Params::validate`]), for construction by field:
+    ///
+    /// ```
+    /// # use deconflict::Params;
+    /// let params = Params { d_sep: 3.0, u_max: 0.5, ..Params::default() }.validated()?;
+    /// assert!(Params { epsilon: -1.0, ..params }.validated().is_err());
+    /// # Ok::<(), deconflict::Error>(())
+    /// ```
+    pub fn validated(self) -> Result<Self, Error> {
+        self.validate()?;
+        Ok(self)
     }
 
     /// The same parameters with the recommended options of `deconflict-live` for their u_max

@@ -15,7 +15,15 @@ const SEED_ANTISYMMETRY: u64 = 0x2008_0026;
 const SEED_TRIPLES: u64 = 0x2008_0003;
 
 fn params(u_max: f64, epsilon: f64, saturation: Saturation) -> Params {
-    Params::new(2.0, u_max, epsilon, saturation).unwrap()
+    Params {
+        d_sep: 2.0,
+        u_max,
+        epsilon,
+        saturation,
+        ..Params::default()
+    }
+    .validated()
+    .unwrap()
 }
 
 /// The nine triples (γ⁺, γ⁻, u) of eq. (27).

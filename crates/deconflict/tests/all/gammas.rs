@@ -10,7 +10,7 @@
 use std::f64::consts::{PI, TAU};
 
 use deconflict::reference::{gammas, TIE_TOLERANCE};
-use deconflict::{Controller, Gammas, Params, Saturation, Sensed, Situation, Turn, VehicleState};
+use deconflict::{Controller, Gammas, Params, Sensed, Situation, Turn, VehicleState};
 use proptest::prelude::*;
 
 use crate::support::{
@@ -257,7 +257,12 @@ fn check_gammas(s: &Snapshot, g: &Gammas) -> Result<(), TestCaseError> {
 }
 
 fn params(d_sep: f64) -> Params {
-    Params::new(d_sep, 1.0, 0.1, Saturation::Symmetric).unwrap()
+    Params {
+        d_sep,
+        ..Params::default()
+    }
+    .validated()
+    .unwrap()
 }
 
 proptest! {

@@ -62,7 +62,17 @@ fn params() -> impl Strategy<Value = Params> {
             (0.0..=1.0f64).prop_map(|right_fraction| Saturation::Asymmetric { right_fraction }),
         ],
     )
-        .prop_map(|(d, u, e, s)| Params::new(d, u, e, s).unwrap())
+        .prop_map(|(d, u, e, s)| {
+            Params {
+                d_sep: d,
+                u_max: u,
+                epsilon: e,
+                saturation: s,
+                ..Params::default()
+            }
+            .validated()
+            .unwrap()
+        })
 }
 
 proptest! {
@@ -201,7 +211,15 @@ fn extreme_finite_values_never_give_nan() {
             for &h in &headings {
                 for &d_sep in &separations {
                     for &(u_max, epsilon) in &limits {
-                        let p = Params::new(d_sep, u_max, epsilon, Saturation::Symmetric).unwrap();
+                        let p = Params {
+                            d_sep,
+                            u_max,
+                            epsilon,
+                            saturation: Saturation::Symmetric,
+                            ..Params::default()
+                        }
+                        .validated()
+                        .unwrap();
                         let own = VehicleState::at(-x, 0.5 * x).with_heading(h);
                         let other = VehicleState::at(x, -x).with_heading(2.0).with_speed(v);
                         let d = Controller::new(p)

@@ -18,7 +18,14 @@ fn with_params(
     epsilon: f64,
     saturation: Saturation,
 ) -> Result<Params, Error> {
-    let direct = Params::new(d_sep, u_max, epsilon, saturation);
+    let direct = Params {
+        d_sep,
+        u_max,
+        epsilon,
+        saturation,
+        ..Params::default()
+    }
+    .validated();
     // Params built field by field and validated, and Controller::new, say the same.
     let p = Params {
         d_sep,
