@@ -5,21 +5,24 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use deconflict_sim::{write_whole, WholeFile};
+use deconflict_sim::{write_whole, DirLock, WholeFile};
 
-/// An output directory that exists.
+/// An output directory that exists, locked for this process while the value lives (a
+/// second `deconflict` writing it is refused: [`DirLock`]).
 #[derive(Debug)]
 pub struct OutDir {
     path: PathBuf,
+    _lock: DirLock,
 }
 
 impl OutDir {
-    /// Creates `path` (and its parents) if missing.
+    /// Creates `path` (and its parents) if missing, and locks it.
     pub fn create(path: &Path) -> Result<Self> {
-        std::fs::create_dir_all(path)
-            .with_context(|| format!("{}: cannot create the output directory", path.display()))?;
+        let lock = DirLock::acquire(path)
+            .with_context(|| format!("{}: cannot use the output directory", path.display()))?;
         Ok(OutDir {
             path: path.to_path_buf(),
+            _lock: lock,
         })
     }
 

@@ -99,6 +99,9 @@ pub fn run(args: &RunArgs) -> Result<()> {
             &format!("{name}: trajectories"),
             &tracks,
             radius,
+        )
+        .context(
+            "the trajectories figure (the run's files are written; --no-plots skips figures)",
         )?;
         figures::controls(
             &out,

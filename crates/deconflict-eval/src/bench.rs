@@ -13,6 +13,8 @@ use serde::Serialize;
 use deconflict_baselines::Orca;
 use deconflict_sim::{Scenario, SimError, SplitMix64};
 
+use crate::summary::median;
+
 /// Per-vehicle control cost for k sensed neighbours.
 #[derive(Clone, Debug, Serialize)]
 pub struct ControlCost {
@@ -154,17 +156,6 @@ pub fn control_cost(k: usize, cases: usize, rounds: usize) -> ControlCost {
         orca_over_deconflict: orca / deconflict,
         deconflict_prepared_ns_per_vehicle: median(&mut prepared_ns),
         in_conflict_fraction: in_conflict as f64 / cases.max(1) as f64,
-    }
-}
-
-/// Median of a non-empty list (the mean of the middle two for an even count).
-fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let mid = values.len() / 2;
-    if values.len() % 2 == 0 {
-        0.5 * (values[mid - 1] + values[mid])
-    } else {
-        values[mid]
     }
 }
 

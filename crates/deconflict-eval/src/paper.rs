@@ -21,6 +21,8 @@ use rayon::prelude::*;
 
 use deconflict_sim::{Metrics, Recording, Scenario, SimError, RELATIVE_SPEED_FLOOR};
 
+use crate::summary::median;
+
 /// One row of the claims table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Claim {
@@ -159,17 +161,6 @@ pub fn quasi_steady_gamma(
         .collect();
     let n = g.len();
     (n > 0).then(|| (median(&mut g), n))
-}
-
-/// Median of `values` (sorted in place); the mean of the middle two for an even count.
-fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        0.5 * (values[n / 2 - 1] + values[n / 2])
-    }
 }
 
 /// One run of a seed sweep.

@@ -44,7 +44,9 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use crate::campaign::{Campaign, RunSpec};
-use deconflict_sim::{write_whole, DesiredController, Metrics, SimError, VehicleMetrics, World};
+use deconflict_sim::{
+    write_whole, DesiredController, DirLock, Metrics, SimError, VehicleMetrics, World,
+};
 
 use crate::results::ResultRow;
 
@@ -760,6 +762,8 @@ pub fn run_campaign(
     progress: &(dyn Fn(Progress<'_>) + Sync),
 ) -> Result<CampaignOutcome, SimError> {
     let shard_text = shard.map_or_else(|| "all".to_string(), |s| s.to_string());
+    // One writer per directory: a second process would interleave results.csv rows.
+    let _lock = DirLock::acquire(dir)?;
     let existing = prepare_dir(campaign, dir, &shard_text)?;
     let (planned, todo) = plan_runs(campaign, shard, &existing);
     progress(Progress::Planned {
@@ -848,7 +852,7 @@ pub fn merge_dirs(inputs: &[PathBuf], out: &Path) -> Result<(Campaign, Vec<Resul
             }
         }
     }
-    std::fs::create_dir_all(out).map_err(io_err(out))?;
+    let _lock = DirLock::acquire(out)?;
     let rows: Vec<ResultRow> = rows.into_values().collect();
     let mut csv = results_header();
     csv.push('\n');

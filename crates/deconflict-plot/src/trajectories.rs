@@ -62,6 +62,23 @@ fn validate_fig(fig: &TrajectoryFigure) -> Result<(), InputError> {
             format!("is {r} (must be finite and >= 0)"),
         ));
     }
+    // Every coordinate finite is not enough: the extent (with the circles around it) must be
+    // too, or no axis can hold it (points at ±1.5e308 span ∞, and plotters' ticks never end).
+    let (mut lo, mut hi) = ((f64::MAX, f64::MAX), (f64::MIN, f64::MIN));
+    for track in fig.tracks {
+        let points = track.x.iter().zip(&track.y).map(|(&x, &y)| (x, y));
+        for (x, y) in points.chain(track.desired_path.iter().flatten().copied()) {
+            (lo, hi) = ((lo.0.min(x), lo.1.min(y)), (hi.0.max(x), hi.1.max(y)));
+        }
+    }
+    for (axis, a, b) in [("x", lo.0, hi.0), ("y", lo.1, hi.1)] {
+        if !((b - a) + 4.0 * r).is_finite() {
+            return Err(InputError::new(
+                "tracks",
+                format!("span {axis} from {a:e} to {b:e}: wider than an f64 axis can hold"),
+            ));
+        }
+    }
     let every = fig.circle_every;
     if every.is_nan() || every <= 0.0 {
         return Err(InputError::new(

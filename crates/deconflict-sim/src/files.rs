@@ -2,7 +2,7 @@
 //! interrupted run never leaves half a file under the final name. The one writer every
 //! crate of the workspace uses (records, campaign results, figures).
 
-use std::fs::File;
+use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -97,4 +97,88 @@ pub fn write_whole(path: &Path, bytes: &[u8]) -> Result<(), SimError> {
         source,
     })?;
     file.commit().map(drop)
+}
+
+/// The lock file [`DirLock`] holds in an output directory.
+pub const LOCK_FILE: &str = ".deconflict.lock";
+
+/// An exclusive lock on an output directory, held while the value lives: two processes
+/// writing one directory would interleave its rows (a campaign's `results.csv`) or its
+/// files, so the second is refused with an error naming the directory. The lock is the
+/// operating system's advisory file lock on `DIR/.deconflict.lock`, released when the value
+/// is dropped or the process ends (however it ends).
+#[derive(Debug)]
+pub struct DirLock {
+    _file: File,
+}
+
+impl DirLock {
+    /// Creates `dir` (and its parents) if missing and locks it, or fails at once if another
+    /// process (or another lock of this one) holds it.
+    pub fn acquire(dir: &Path) -> Result<Self, SimError> {
+        let io = |source| SimError::Io {
+            path: dir.to_path_buf(),
+            source,
+        };
+        std::fs::create_dir_all(dir).map_err(io)?;
+        let file = OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(dir.join(LOCK_FILE))
+            .map_err(io)?;
+        match file.try_lock() {
+            Ok(()) => Ok(DirLock { _file: file }),
+            Err(TryLockError::WouldBlock) => Err(SimError::invalid(
+                "out",
+                format!(
+                    "{}: another deconflict process is writing this directory; wait for it or \
+                     choose another --out",
+                    dir.display()
+                ),
+            )),
+            Err(TryLockError::Error(e)) => Err(io(e)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression (issue 11): two writers of one directory both went ahead and doubled its
+    /// rows. The second lock is refused while the first lives, and granted after.
+    #[test]
+    fn a_directory_has_one_writer_at_a_time() {
+        let dir = std::env::temp_dir().join(format!("deconflict-lock-{}", std::process::id()));
+        let first = DirLock::acquire(&dir).unwrap();
+        let second = DirLock::acquire(&dir).unwrap_err().to_string();
+        assert!(second.contains("another deconflict process"), "{second}");
+        assert!(second.contains(&dir.display().to_string()), "{second}");
+        drop(first);
+        let third = DirLock::acquire(&dir);
+        assert!(third.is_ok(), "released on drop: {third:?}");
+        drop(third);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A file written whole appears at once, and a dropped one leaves nothing.
+    #[test]
+    fn whole_files_appear_at_once_or_not_at_all() {
+        let dir = std::env::temp_dir().join(format!("deconflict-whole-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a.txt");
+        let mut f = WholeFile::create(&path).unwrap();
+        f.write_all(b"half").unwrap();
+        assert!(!path.exists(), "visible before commit");
+        drop(f);
+        assert_eq!(
+            std::fs::read_dir(&dir).unwrap().count(),
+            0,
+            "temporary file left"
+        );
+        write_whole(&path, b"whole").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"whole");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

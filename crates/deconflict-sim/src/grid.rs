@@ -82,16 +82,25 @@ impl Grid {
             hi = Vec2::ZERO;
         }
         let max_cells = 4 * n + 64;
+        // Cells along a side of length `d`, if fewer than `max_cells` (None for a span that
+        // overflows f64, e.g. points at ±1.5e308, or a NaN from an infinite cell).
+        let cells_along = |d: f64, cell: f64| {
+            let c = d / cell;
+            (c < max_cells as f64).then(|| c as usize + 1)
+        };
         let mut cell = range;
-        let (mut nx, mut ny);
-        loop {
-            nx = ((hi.x - lo.x) / cell) as usize + 1;
-            ny = ((hi.y - lo.y) / cell) as usize + 1;
-            if nx.saturating_mul(ny) <= max_cells {
-                break;
+        let (nx, ny) = loop {
+            match (
+                cells_along(hi.x - lo.x, cell),
+                cells_along(hi.y - lo.y, cell),
+            ) {
+                (Some(nx), Some(ny)) if nx.saturating_mul(ny) <= max_cells => break (nx, ny),
+                // Points so far apart that no finite cell covers their span: one cell of
+                // infinite side holds them all (queries then scan everyone, still correct).
+                _ if !cell.is_finite() => break (1, 1),
+                _ => cell *= 2.0,
             }
-            cell *= 2.0;
-        }
+        };
         self.cell = cell;
         self.origin = lo;
         self.nx = nx;
@@ -176,6 +185,28 @@ impl Grid {
 mod tests {
     use super::*;
     use crate::rng::SplitMix64;
+
+    /// Regression (issue 11): points 1e20 or ±1.5e308 apart overflowed the cell count and
+    /// indexed out of bounds. Every point must still be a candidate of every other within
+    /// range, and the grid must hold all of them.
+    #[test]
+    fn far_apart_points_do_not_overflow_the_grid() {
+        for far in [1e20, 1e300, f64::MAX] {
+            let points = [
+                Vec2::new(0.0, 0.0),
+                Vec2::new(far, 0.0),
+                Vec2::new(-far, -far),
+            ];
+            let mut grid = Grid::new();
+            grid.rebuild(points.iter().copied(), 10.0);
+            assert_eq!(grid.order().len(), 3, "far = {far}");
+            for p in points {
+                let mut seen = Vec::new();
+                grid.for_each_candidate(p, |j| seen.push(j));
+                assert!(!seen.is_empty(), "far = {far}: {p:?} is in no cell");
+            }
+        }
+    }
 
     #[test]
     fn grid_finds_exactly_the_points_within_range() {

@@ -31,7 +31,7 @@ mod world;
 pub use conflict_bands::{bands_of, snapshot_bands, world_bands, VehicleBands};
 pub use desired::{bearing, ConstantTurn, Desired, DesiredController, PathFollowing, Waypoints};
 pub use error::SimError;
-pub use files::{write_whole, WholeFile};
+pub use files::{write_whole, DirLock, WholeFile, LOCK_FILE};
 pub use generators::{DesiredPlan, Generator, GoalPoint, HeadingRule, VehiclePlan};
 pub use grid::Grid;
 pub use integrate::advance;

@@ -72,7 +72,7 @@ impl Recording {
     /// Samples the world's current instant if its index is a multiple of the stride. Call
     /// from [`World::run`]'s `on_frame` (after the decision of the instant).
     pub fn observe(&mut self, world: &World) {
-        if world.step_index() % self.stride != 0 {
+        if !world.step_index().is_multiple_of(self.stride) {
             return;
         }
         self.t.push(world.time());
@@ -150,7 +150,7 @@ impl<W: Write> TrajectoryCsv<W> {
 
     /// Writes the world's current instant if its index is a multiple of `every`.
     pub fn observe(&mut self, world: &World) -> io::Result<()> {
-        if world.step_index() % self.every != 0 {
+        if !world.step_index().is_multiple_of(self.every) {
             return Ok(());
         }
         let t = world.time();

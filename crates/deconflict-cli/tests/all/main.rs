@@ -776,3 +776,40 @@ fn the_policy_flag_selects_deconflict_live() {
     );
     assert!(!bad.exists());
 }
+
+/// Regression (issue 11): two processes writing one `--out` both went ahead and doubled a
+/// campaign's rows. A directory held by another writer is refused with an error naming it,
+/// for `run` and `compare`, and nothing is written; once released, it works.
+#[test]
+fn a_locked_output_directory_is_refused() {
+    let tmp = TempDir::new().unwrap();
+    let out = tmp.path().join("o");
+    let lock = deconflict_sim::DirLock::acquire(&out).unwrap();
+    for args in [
+        vec!["run", &scenario("head_on.toml")[..], "--out", s(&out)],
+        vec!["compare", "--preset", "smoke", "--out", s(&out)],
+    ] {
+        let o = deconflict(&args);
+        assert!(!o.status.success(), "{args:?} ran into a locked directory");
+        let err = stderr(&o);
+        assert!(
+            err.contains("another deconflict process"),
+            "{args:?}: {err}"
+        );
+        let written: Vec<_> = fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .filter(|n| n != deconflict_sim::LOCK_FILE)
+            .collect();
+        assert!(written.is_empty(), "{args:?} wrote {written:?}");
+    }
+    drop(lock);
+    let o = deconflict(&[
+        "run",
+        &scenario("head_on.toml"),
+        "--out",
+        s(&out),
+        "--no-plots",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}

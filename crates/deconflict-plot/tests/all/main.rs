@@ -1582,6 +1582,30 @@ mod validation {
         assert_rejection(render_panels(&fig), "series_labels");
     }
 
+    /// Regression (issue 11): finite points at ±1.5e308 span ∞ and the drawing never
+    /// ended; such a figure is refused at once, naming the axis.
+    #[test]
+    fn an_extent_wider_than_f64_is_rejected() {
+        let mut tracks = symmetric_tracks(2, 2.0, 0.1);
+        for x in tracks[0].x.iter_mut() {
+            *x = -1.5e308;
+        }
+        for x in tracks[1].x.iter_mut() {
+            *x = 1.5e308;
+        }
+        let e = render_trajectories(&traj(&tracks)).unwrap_err();
+        assert!(e.to_string().contains("span x from"), "{e}");
+        assert_eq!(input_field(e), "tracks");
+        // Far apart but finite span still draws.
+        for x in tracks[1].x.iter_mut() {
+            *x = 1e300;
+        }
+        for x in tracks[0].x.iter_mut() {
+            *x = -1e300;
+        }
+        assert!(render_trajectories(&traj(&tracks)).is_ok());
+    }
+
     #[test]
     fn non_finite_values_are_rejected() {
         let mut tracks = symmetric_tracks(1, 2.0, 0.1);

@@ -7,4 +7,5 @@ mod determinism;
 mod live;
 mod metrics;
 mod paper;
+mod robustness;
 mod theorems;
