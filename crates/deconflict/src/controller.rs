@@ -146,10 +146,7 @@ impl Controller {
             let index = first_index + k;
             // One cheap test for the common case (a NaN or ∞ anywhere makes the sum NaN);
             // the named error only on the slow path.
-            let sum = (n.position.x + n.position.y)
-                + (n.velocity.x + n.velocity.y)
-                + (n.heading + n.speed)
-                + n.d_sep;
+            let sum = (n.position.x + n.position.y) + (n.heading + n.speed) + n.d_sep;
             let plausible = (sum * 0.0 == 0.0) & (n.speed >= 0.0) & (n.d_sep > 0.0);
             if !plausible {
                 check_sensed(n).map_err(|e| e.for_neighbour(index))?;

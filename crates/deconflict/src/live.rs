@@ -349,7 +349,7 @@ pub(crate) fn pair_sense_left(
     let mut best: Option<(f64, Vec2, Vec2)> = None;
     for (other, _) in sensed {
         let r = other.position - own.position;
-        let v = own_velocity - other.velocity;
+        let v = own_velocity - other.velocity();
         if let Some(t) = entry_time(r, v, other.d_sep) {
             if best.is_none_or(|(b, _, _)| t < b) {
                 best = Some((t, r, v));

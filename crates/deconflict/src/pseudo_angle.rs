@@ -235,7 +235,7 @@ pub(crate) fn push_cone(
         && dist_sq <= 1e60
         && d >= 1e-60
     {
-        let e_j = other.velocity;
+        let e_j = other.velocity();
         let q = mul_conj(r, e_j);
         // No edge valid ⇔ q.x L ≥ |q.y| d ⇔ q.x ≥ 0 and q.x² L² ≥ q.y² d²: about half the
         // neighbours, decided before the square root so that a mispredicted branch is

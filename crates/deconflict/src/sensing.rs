@@ -23,10 +23,9 @@ pub struct Sensed {
     pub(crate) position: Vec2,
     pub(crate) heading: f64,
     pub(crate) speed: f64,
-    /// e(ψ_j), from `heading`.
+    /// e(ψ_j), from `heading`. The velocity is `direction * speed`, computed where it is
+    /// used: two multiplications are cheaper than 16 more bytes per sensed vehicle.
     pub(crate) direction: Vec2,
-    /// v_j e(ψ_j), from `direction` and `speed`.
-    pub(crate) velocity: Vec2,
     pub(crate) d_sep: f64,
 }
 
@@ -36,13 +35,11 @@ impl Sensed {
     /// of any bad value).
     #[inline]
     pub fn new(state: &VehicleState, d_sep: f64) -> Self {
-        let direction = Vec2::from_angle(state.heading);
         Sensed {
             position: state.position,
             heading: state.heading,
             speed: state.speed,
-            direction,
-            velocity: direction * state.speed,
+            direction: Vec2::from_angle(state.heading),
             d_sep,
         }
     }
@@ -64,6 +61,7 @@ impl Sensed {
     }
 
     /// Position r_j (eq. (3)).
+    #[inline]
     pub fn position(&self) -> Vec2 {
         self.position
     }
@@ -74,21 +72,25 @@ impl Sensed {
     }
 
     /// Speed v_j ≥ 0.
+    #[inline]
     pub fn speed(&self) -> f64 {
         self.speed
     }
 
     /// Unit heading vector e(ψ_j).
+    #[inline]
     pub fn direction(&self) -> Vec2 {
         self.direction
     }
 
-    /// Velocity v_j e(ψ_j), eq. (4).
+    /// Velocity v_j e(ψ_j), eq. (4) (the same bits as [`VehicleState::velocity`]).
+    #[inline]
     pub fn velocity(&self) -> Vec2 {
-        self.velocity
+        self.direction * self.speed
     }
 
     /// Separation to keep from it.
+    #[inline]
     pub fn d_sep(&self) -> f64 {
         self.d_sep
     }
