@@ -25,7 +25,17 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
     let started = Instant::now();
     let (campaign, rows, note) = if !args.merge.is_empty() {
         let (campaign, rows) = merge_dirs(&args.merge, &args.out).map_err(sim_err)?;
-        let note = format!("merged {} directories", args.merge.len());
+        let total = campaign.runs().len();
+        let note = if rows.len() < total {
+            format!(
+                "merged {} directories: {} of {total} runs (partial: `deconflict compare CONFIG --out {}` runs the rest, in run order)",
+                args.merge.len(),
+                rows.len(),
+                args.out.display()
+            )
+        } else {
+            format!("merged {} directories", args.merge.len())
+        };
         (campaign, rows, note)
     } else {
         let campaign = match (&args.config, &args.preset) {

@@ -804,13 +804,28 @@ pub fn run_campaign(
         return Err(e);
     }
     let mut rows = read_results(&results_path)?;
-    rows.sort_by_key(|r| r.run);
+    if !rows.is_sorted_by_key(|r| r.run) {
+        // A resumed directory (e.g. a partial merge) got runs appended after later ones:
+        // results.csv is documented in run order, so it is rewritten whole, sorted.
+        rows.sort_by_key(|r| r.run);
+        write_whole(&results_path, results_text(&rows).as_bytes())?;
+    }
     Ok(CampaignOutcome {
         planned: planned.len(),
         skipped: planned.len() - todo.len(),
         ran: todo.len(),
         rows,
     })
+}
+
+/// `results.csv` with `rows`, in the given order.
+fn results_text(rows: &[ResultRow]) -> String {
+    let mut csv = results_header();
+    csv.push('\n');
+    for r in rows {
+        csv.push_str(&row_line(r));
+    }
+    csv
 }
 
 /// Unites the results of campaign directories (shards, or interrupted copies) into `out`:
@@ -852,14 +867,24 @@ pub fn merge_dirs(inputs: &[PathBuf], out: &Path) -> Result<(Campaign, Vec<Resul
             }
         }
     }
+    // Merging into one of the inputs would rewrite its shard.txt while its rows are read.
+    if let Ok(target) = out.canonicalize() {
+        if let Some(input) = inputs
+            .iter()
+            .find(|d| d.canonicalize().is_ok_and(|d| d == target))
+        {
+            return Err(SimError::invalid(
+                "out",
+                format!(
+                    "{} is also an input of the merge; merge into a new directory",
+                    input.display()
+                ),
+            ));
+        }
+    }
     let _lock = DirLock::acquire(out)?;
     let rows: Vec<ResultRow> = rows.into_values().collect();
-    let mut csv = results_header();
-    csv.push('\n');
-    for r in &rows {
-        csv.push_str(&row_line(r));
-    }
-    write_whole(&out.join(RESULTS_FILE), csv.as_bytes())?;
+    write_whole(&out.join(RESULTS_FILE), results_text(&rows).as_bytes())?;
     // Timings: the first measurement of each run found in the inputs.
     let mut timings: BTreeMap<usize, TimingRow> = BTreeMap::new();
     for dir in inputs {

@@ -260,6 +260,32 @@ fn smoke_results_are_byte_identical_across_runs_and_thread_counts() {
     assert!(rows.iter().enumerate().all(|(k, r)| r.run == k));
 }
 
+/// Regression (issue 11): resuming a partial merge appended the missing runs after later
+/// ones, so results.csv was no longer in run order (nor byte-identical to an unsharded
+/// run); and merging into one of the inputs rewrote its shard.txt. Now the resume ends with
+/// the unsharded file, byte for byte, and merging into an input is refused.
+#[test]
+fn resuming_a_partial_merge_ends_in_run_order() {
+    let c = tiny();
+    let whole = tempfile::tempdir().unwrap();
+    run_campaign(&c, whole.path(), None, &quiet).unwrap();
+    let second = tempfile::tempdir().unwrap();
+    let shard = Shard { index: 2, count: 2 };
+    run_campaign(&c, second.path(), Some(shard), &quiet).unwrap();
+    let merged = tempfile::tempdir().unwrap();
+    let (_, rows) = merge_dirs(&[second.path().to_path_buf()], merged.path()).unwrap();
+    assert!(rows.len() < c.runs().len(), "the merge is partial");
+    let resumed = run_campaign(&c, merged.path(), None, &quiet).unwrap();
+    assert!(resumed.ran > 0);
+    assert!(
+        results(merged.path()) == results(whole.path()),
+        "resumed partial merge differs from the unsharded run"
+    );
+    let into_input = merge_dirs(&[second.path().to_path_buf()], second.path());
+    let err = into_input.unwrap_err().to_string();
+    assert!(err.contains("also an input"), "{err}");
+}
+
 #[test]
 fn smoke_shards_merge_to_the_unsharded_file() {
     let c = smoke();
