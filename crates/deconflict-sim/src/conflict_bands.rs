@@ -78,7 +78,7 @@ pub fn snapshot_bands(
     params: Params,
     sensing_range: Option<f64>,
 ) -> Result<Vec<VehicleBands>, SimError> {
-    check_range(sensing_range)?;
+    check_range(sensing_range, params.d_sep, rows.len())?;
     let mut controller = Controller::new(params).map_err(|e| SimError::law("params", e))?;
     rows.iter()
         .enumerate()
@@ -150,11 +150,20 @@ fn senses(own: &VehicleState, other: &VehicleState, range: Option<f64>) -> bool 
     range.is_none_or(|r| (other.position - own.position).length_squared() < r * r)
 }
 
-fn check_range(range: Option<f64>) -> Result<(), SimError> {
+/// A sensing range as `deconflict run` accepts it: finite, > 0, and (for two vehicles or
+/// more) at least the pair separation d_sep, so that no colliding pair goes unsensed.
+fn check_range(range: Option<f64>, d_sep: f64, vehicles: usize) -> Result<(), SimError> {
     match range {
         Some(r) if !(r.is_finite() && r > 0.0) => Err(SimError::invalid(
             "sensing_range",
             format!("{r} must be finite and > 0"),
+        )),
+        Some(r) if vehicles >= 2 && r < d_sep => Err(SimError::invalid(
+            "sensing_range",
+            format!(
+                "{r} is below the pair separation d_sep = {d_sep}: a colliding pair would go \
+                 unsensed; use a range of at least {d_sep}"
+            ),
         )),
         _ => Ok(()),
     }
@@ -164,6 +173,19 @@ fn check_range(range: Option<f64>) -> Result<(), SimError> {
 mod tests {
     use super::*;
     use core::f64::consts::{PI, TAU};
+
+    /// Regression (issue 11): `bands` accepted a sensing range below d_sep, which `run`
+    /// rejects; both now refuse it the same way.
+    #[test]
+    fn a_range_below_the_separation_is_refused() {
+        let rows = [row(0, 0.0, 0.0, 0.0), row(1, 5.0, 0.0, PI)];
+        let err = snapshot_bands(&rows, Params::default(), Some(1.5)).unwrap_err();
+        assert!(
+            err.to_string().contains("below the pair separation"),
+            "{err}"
+        );
+        assert!(snapshot_bands(&rows, Params::default(), Some(2.0)).is_ok());
+    }
 
     fn row(id: u32, x: f64, y: f64, heading: f64) -> SnapshotRow {
         SnapshotRow {
