@@ -783,11 +783,7 @@ impl Campaign {
                 });
             }
         }
-        for (k, v) in listed.iter().enumerate() {
-            v.start
-                .validate()
-                .map_err(|e| SimError::law(format!("vehicles[{k}]"), e))?;
-        }
+        // Starts are finite by construction; `World::with_policy` checks them again.
         Ok((listed, generators))
     }
 

@@ -28,6 +28,18 @@ pub struct Steer {
 }
 
 impl Steer {
+    /// The desired control limited to ±u_max (eq. (2)), no cones: what a vehicle that does
+    /// not avoid flies.
+    pub fn desired(u_max: f64, u_desired: f64) -> Self {
+        let u = u_desired.clamp(-u_max, u_max);
+        Steer {
+            u,
+            u_desired: u,
+            follows_desired: true,
+            gammas: None,
+        }
+    }
+
     /// What a decision of the paper's law (or of its extension) steers, with its γ±.
     pub fn of_decision(d: &deconflict::Decision) -> Self {
         Steer {
@@ -73,9 +85,9 @@ impl Command {
     /// Overrides the command with the desired control limited to ±u_max (a non-cooperative
     /// vehicle); γ± are kept.
     pub fn fly_desired(&mut self, u_max: f64, u_desired: f64) {
-        self.u = u_desired.clamp(-u_max, u_max);
-        self.u_desired = self.u;
-        self.follows_desired = true;
+        let desired = Steer::desired(u_max, u_desired);
+        (self.u, self.u_desired, self.follows_desired) =
+            (desired.u, desired.u_desired, desired.follows_desired);
     }
 }
 
@@ -236,14 +248,7 @@ impl Avoidance for NoAvoidance {
         _sensing: Sensing<'_>,
         _dt: f64,
     ) -> Result<Steer, Error> {
-        let u_max = scratch.params().u_max;
-        let u = u_desired.clamp(-u_max, u_max);
-        Ok(Steer {
-            u,
-            u_desired: u,
-            follows_desired: true,
-            gammas: None,
-        })
+        Ok(Steer::desired(scratch.params().u_max, u_desired))
     }
 }
 
