@@ -16,7 +16,8 @@
 use std::borrow::Borrow;
 
 use deconflict::angle::wrap_to_tau;
-use deconflict::{Controller, Params, Sensed, UnitedArc, VehicleState};
+use deconflict::{Controller, Decision, Params, Sensed, Sensing, UnitedArc, VehicleState};
+use rayon::prelude::*;
 
 use crate::desired::DesiredController;
 use crate::error::SimError;
@@ -95,6 +96,97 @@ pub fn snapshot_bands(
                 .map_err(|e| SimError::law(format!("vehicle {}", row.id), e))
         })
         .collect()
+}
+
+/// One traffic picture decided at once: the decision of every vehicle of `states`, sensing
+/// every other (or, with `sensing_range = Some(R)`, those closer than R, strictly, as in the
+/// simulator), all pairs `params.d_sep` apart, vehicle i flying `u_desired[i]`.
+///
+/// Each decision is the one [`snapshot_bands`] computes for the same snapshot, bit for bit
+/// (the same [`Controller::decide`] call on the same sensed list), without the bands. Vehicles
+/// are decided in parallel; each result depends on its own inputs only, so the output is the
+/// same whatever the thread count.
+///
+/// Errors: `u_desired` of another length than `states`, a sensing range that is not finite
+/// and > 0 or below d_sep, or the first vehicle (in index order) the law refuses, named by
+/// its index (a non-finite value or a negative speed).
+///
+/// # Runtime
+/// O(n² + n k log k): for each vehicle a scan of all others and one control call.
+pub fn decide_snapshot(
+    states: &[VehicleState],
+    u_desired: &[f64],
+    params: Params,
+    sensing_range: Option<f64>,
+) -> Result<Vec<Decision>, SimError> {
+    if u_desired.len() != states.len() {
+        return Err(SimError::invalid(
+            "u_desired",
+            format!(
+                "has {} values for {} vehicles",
+                u_desired.len(),
+                states.len()
+            ),
+        ));
+    }
+    check_range(sensing_range, params.d_sep, states.len())?;
+    let controller = Controller::new(params).map_err(|e| SimError::law("params", e))?;
+    for (i, s) in states.iter().enumerate() {
+        s.validate()
+            .map_err(|e| SimError::law(format!("vehicle {i}"), e))?;
+    }
+    let all: Vec<Sensed> = states
+        .iter()
+        .map(|s| Sensed::new(s, params.d_sep))
+        .collect();
+    const CHUNK: usize = 256;
+    let chunks: Vec<Result<Vec<Decision>, SimError>> = (0..states.len().div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|c| {
+            let mut controller = controller.clone();
+            let mut near: Vec<Sensed> = Vec::new();
+            let range = c * CHUNK..((c + 1) * CHUNK).min(states.len());
+            range
+                .map(|i| {
+                    let own = &states[i];
+                    let decision = match sensing_range {
+                        None => controller.decide(
+                            own,
+                            u_desired[i],
+                            Sensing::shared(&all, i).with_own(&all[i]),
+                        ),
+                        Some(r) => {
+                            near.clear();
+                            near.extend(
+                                all.iter()
+                                    .enumerate()
+                                    .filter(|&(j, o)| {
+                                        j != i
+                                            && (o.position() - own.position).length_squared()
+                                                < r * r
+                                    })
+                                    .map(|(_, o)| *o),
+                            );
+                            controller.decide(own, u_desired[i], near.as_slice())
+                        }
+                    };
+                    decision.map_err(|e| SimError::law(format!("vehicle {i}"), e))
+                })
+                .collect()
+        })
+        .collect();
+    let mut decisions = Vec::with_capacity(states.len());
+    for chunk in chunks {
+        decisions.extend(chunk?);
+    }
+    Ok(decisions)
+}
+
+/// United cones (offsets from `heading`, as [`Controller::united`] gives them) as absolute
+/// conflicting headings `(lo, hi)`, as in [`VehicleBands::bands`]: `lo` in [0, 2π),
+/// `hi = lo + width`, sorted by `lo`.
+pub fn absolute_bands(heading: f64, united: &[UnitedArc]) -> Vec<(f64, f64)> {
+    absolute(heading, united)
 }
 
 /// Bands of vehicle `index` of `world` at the world's current time: it senses what it senses
@@ -185,6 +277,48 @@ mod tests {
             "{err}"
         );
         assert!(snapshot_bands(&rows, Params::default(), Some(2.0)).is_ok());
+    }
+
+    /// `decide_snapshot` makes the call `snapshot_bands` makes: the same bits, with and
+    /// without a sensing range, on random crowded snapshots (and with several chunks).
+    #[test]
+    fn decide_snapshot_matches_snapshot_bands_bit_for_bit() {
+        let mut rng = crate::rng::SplitMix64::new(7);
+        for (n, range) in [(5, None), (40, None), (600, Some(6.0)), (300, None)] {
+            let rows: Vec<SnapshotRow> = (0..n)
+                .map(|i| SnapshotRow {
+                    id: i as u32,
+                    state: VehicleState::at(rng.range(-30.0, 30.0), rng.range(-30.0, 30.0))
+                        .with_heading(rng.range(-PI, PI))
+                        .with_speed(rng.range(0.5, 1.5)),
+                    u_desired: Some(rng.range(-1.0, 1.0)),
+                })
+                .collect();
+            let states: Vec<VehicleState> = rows.iter().map(|r| r.state).collect();
+            let u_d: Vec<f64> = rows.iter().map(|r| r.u_desired.unwrap()).collect();
+            let fast = decide_snapshot(&states, &u_d, Params::default(), range).unwrap();
+            let slow = snapshot_bands(&rows, Params::default(), range).unwrap();
+            for (f, s) in fast.iter().zip(&slow) {
+                assert_eq!(f.u.to_bits(), s.u.to_bits(), "n {n} vehicle {}", s.id);
+                assert_eq!(f.gammas.gamma_plus.to_bits(), s.gamma_plus.to_bits());
+                assert_eq!(f.gammas.gamma_minus.to_bits(), s.gamma_minus.to_bits());
+                assert_eq!(f.in_conflict(), s.in_conflict);
+            }
+        }
+    }
+
+    #[test]
+    fn decide_snapshot_names_the_bad_input() {
+        let good = VehicleState::at(0.0, 0.0);
+        let bad = VehicleState::at(f64::NAN, 0.0);
+        let err = decide_snapshot(&[good, bad], &[0.0, 0.0], Params::default(), None)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("vehicle 1"), "{err}");
+        let err = decide_snapshot(&[good], &[0.0, 0.0], Params::default(), None)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("u_desired"), "{err}");
     }
 
     fn row(id: u32, x: f64, y: f64, heading: f64) -> SnapshotRow {

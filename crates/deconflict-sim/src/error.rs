@@ -66,3 +66,29 @@ impl SimError {
         }
     }
 }
+
+/// A library message on one line, as the `deconflict` command and the Python package print
+/// it. Multi-line parser reports — a position line, a source excerpt with carets, the
+/// message — become "position (`excerpt`): message".
+pub fn one_line(message: &str) -> String {
+    let mut text = Vec::new();
+    let mut excerpt = None;
+    for line in message.lines().map(str::trim).filter(|l| !l.is_empty()) {
+        if line.starts_with('|') {
+            continue; // gutter or caret line of an excerpt
+        }
+        match line.split_once(" | ") {
+            Some((number, code)) if number.chars().all(|c| c.is_ascii_digit()) => {
+                excerpt.get_or_insert(code.trim());
+            }
+            _ => text.push(line),
+        }
+    }
+    match (text.as_slice(), excerpt) {
+        ([], _) => message.trim().to_string(),
+        ([one], None) => one.to_string(),
+        ([one], Some(code)) => format!("{one} (`{code}`)"),
+        ([first, rest @ ..], None) => format!("{first}: {}", rest.join(" ")),
+        ([first, rest @ ..], Some(code)) => format!("{first} (`{code}`): {}", rest.join(" ")),
+    }
+}

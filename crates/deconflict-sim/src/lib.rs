@@ -28,9 +28,11 @@ mod snapshot;
 mod vehicle;
 mod world;
 
-pub use conflict_bands::{bands_of, snapshot_bands, world_bands, VehicleBands};
+pub use conflict_bands::{
+    absolute_bands, bands_of, decide_snapshot, snapshot_bands, world_bands, VehicleBands,
+};
 pub use desired::{bearing, ConstantTurn, Desired, DesiredController, PathFollowing, Waypoints};
-pub use error::SimError;
+pub use error::{one_line, SimError};
 pub use files::{write_whole, DirLock, WholeFile, LOCK_FILE};
 pub use generators::{DesiredPlan, Generator, GoalPoint, HeadingRule, VehiclePlan};
 pub use grid::Grid;
