@@ -9,3 +9,18 @@ rustup component add rustfmt clippy >/dev/null 2>&1 || true
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
+
+# --- Python package (issue 13): a virtual environment with maturin, numpy, pandas and pytest
+# from PyPI; the package built and installed as a user would (`pip install
+# ./crates/deconflict-py`, here without build isolation since maturin is already in the
+# environment); its tests compare against the release `deconflict` command.
+venv="${DECONFLICT_VENV:-target/py-venv}"
+if [ ! -x "$venv/bin/python" ]; then
+    python3 -m venv "$venv"
+fi
+python="$(cd "$venv" && pwd)/bin/python"
+"$python" -m pip install --quiet --disable-pip-version-check "maturin>=1.5,<2" numpy pandas pytest
+"$python" -m pip install --quiet --disable-pip-version-check --no-build-isolation \
+    ./crates/deconflict-py
+cargo build --release -p deconflict-cli
+(cd crates/deconflict-py && "$python" -m pytest -q tests)

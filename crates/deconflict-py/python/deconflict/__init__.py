@@ -51,7 +51,7 @@ def _real_array(value: Any, name: str, ndim: int) -> np.ndarray:
     array = np.asarray(value)
     if array.dtype.kind not in "biuf":
         raise TypeError(f"{name}: expected real numbers, got an array of dtype {array.dtype}")
-    array = np.ascontiguousarray(array, dtype=np.float64)
+    array = np.asarray(array, dtype=np.float64, order="C")
     if array.ndim != ndim:
         raise ValueError(f"{name}: expected {ndim} dimensions, got shape {array.shape}")
     return array
@@ -103,8 +103,11 @@ def decide_all(
     if u_desired is None:
         ud = np.zeros(n)
     else:
-        ud = np.broadcast_to(_real_array(u_desired, "u_desired", np.ndim(u_desired)), (n,))
-        ud = np.ascontiguousarray(ud, dtype=np.float64)
+        ud = _real_array(u_desired, "u_desired", np.ndim(u_desired))
+        if ud.ndim == 0:
+            ud = np.full(n, float(ud))
+        elif ud.shape != (n,):
+            raise ValueError(f"u_desired: expected shape ({n},) for {n} vehicles, got {ud.shape}")
     return _native.decide_all(array, ud, params, sensing_range)
 
 
@@ -265,7 +268,10 @@ def load_results(directory: PathLike):
     path = os.path.join(os.fspath(directory), "results.csv")
     if not os.path.exists(path):
         raise FileNotFoundError(f"{path}: no results.csv (run compare first)")
-    return pd.read_csv(path, float_precision="round_trip")
+    # pandas < 3 parses floats approximately unless asked; pandas >= 3 is exact by default
+    # (and deprecates the argument).
+    exact = {"float_precision": "round_trip"} if int(pd.__version__.split(".")[0]) < 3 else {}
+    return pd.read_csv(path, **exact)
 
 
 def methods() -> List[str]:
