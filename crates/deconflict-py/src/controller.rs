@@ -257,20 +257,36 @@ fn read_others(others: &Bound<'_, PyAny>, d_sep: f64, out: &mut Vec<Sensed>) -> 
         }
         return Ok(());
     }
-    let rows: Vec<Vec<f64>> = others.extract().map_err(|_| {
+    let not_rows = || {
         py_err(format!(
             "others: expected a (k, 4) array or a list of (x, y, heading, speed), got {}",
             describe(others)
         ))
-    })?;
-    for (i, row) in rows.iter().enumerate() {
+    };
+    if others.is_instance_of::<pyo3::types::PyString>() {
+        return Err(not_rows());
+    }
+    let items = others.try_iter().map_err(|_| not_rows())?;
+    for (i, item) in items.enumerate() {
+        let item = item?;
+        // Tuples of floats are the common case: extracted without an intermediate vector.
+        if let Ok((x, y, h, v)) = item.extract::<(f64, f64, f64, f64)>() {
+            push(out, &[x, y, h, v]);
+            continue;
+        }
+        let row: Vec<f64> = item.extract().map_err(|_| {
+            py_err(format!(
+                "others[{i}]: expected (x, y, heading, speed[, d_sep]), got {}",
+                describe(&item)
+            ))
+        })?;
         if row.len() != 4 && row.len() != 5 {
             return Err(py_err(format!(
                 "others[{i}]: expected (x, y, heading, speed[, d_sep]), got {} values",
                 row.len()
             )));
         }
-        push(out, row);
+        push(out, &row);
     }
     Ok(())
 }
