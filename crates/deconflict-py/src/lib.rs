@@ -41,6 +41,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(controller::bench_decide, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::scenario_from_dict, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::read_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::compare, m)?)?;
     m.add_function(wrap_pyfunction!(campaign::methods, m)?)?;
     Ok(())

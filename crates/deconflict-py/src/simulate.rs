@@ -109,6 +109,41 @@ pub fn simulate<'py>(
     Ok(out)
 }
 
+/// A scenario (or campaign) file's content as a dict, to edit and pass to `simulate`.
+#[pyfunction]
+pub fn read_scenario<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>> {
+    let text =
+        std::fs::read_to_string(&path).map_err(|e| py_err(format!("{}: {e}", path.display())))?;
+    let table: toml::Table = text
+        .parse()
+        .map_err(|e| py_err(format!("{}: {e}", path.display())))?;
+    python_of(py, &toml::Value::Table(table))
+}
+
+fn python_of<'py>(py: Python<'py>, value: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match value {
+        toml::Value::String(s) => s.into_pyobject(py)?.into_any(),
+        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        toml::Value::Float(f) => f.into_pyobject(py)?.into_any(),
+        toml::Value::Boolean(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        toml::Value::Datetime(d) => d.to_string().into_pyobject(py)?.into_any(),
+        toml::Value::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(python_of(py, item)?)?;
+            }
+            list.into_any()
+        }
+        toml::Value::Table(table) => {
+            let dict = PyDict::new(py);
+            for (k, v) in table {
+                dict.set_item(k, python_of(py, v)?)?;
+            }
+            dict.into_any()
+        }
+    })
+}
+
 /// A dict's TOML text, as a scenario file would hold it (for tests and for `simulate`).
 #[pyfunction]
 pub fn scenario_from_dict(scenario: &Bound<'_, PyDict>) -> PyResult<String> {

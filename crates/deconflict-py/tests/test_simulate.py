@@ -50,6 +50,18 @@ def test_a_dict_is_the_same_scenario_as_its_file(root):
     assert a.metrics == b.metrics
 
 
+def test_read_scenario_gives_the_same_scenario_and_can_be_edited(root):
+    path = root / "scenarios" / "random_disc.toml"
+    content = dc.read_scenario(path)
+    a, b = dc.simulate(path, record_every=100), dc.simulate(content, record_every=100)
+    assert np.array_equal(a.x, b.x) and a.metrics == b.metrics
+    content["duration"] = 2.0
+    short = dc.simulate(content, record_every=100)
+    assert short.t[-1] == 2.0 and np.array_equal(short.x, a.x[: len(short.t)])
+    with pytest.raises(dc.DeconflictError, match="missing.toml"):
+        dc.read_scenario(root / "missing.toml")
+
+
 def test_threads_and_record_every_do_not_change_the_values(root):
     path = root / "scenarios" / "random_disc.toml"
     one = dc.simulate(path, threads=1)

@@ -39,6 +39,7 @@ __all__ = [
     "decide_all",
     "load_results",
     "methods",
+    "read_scenario",
     "simulate",
     "__version__",
 ]
@@ -272,6 +273,18 @@ def load_results(directory: PathLike):
     # (and deprecates the argument).
     exact = {"float_precision": "round_trip"} if int(pd.__version__.split(".")[0]) < 3 else {}
     return pd.read_csv(path, **exact)
+
+
+def read_scenario(path: PathLike) -> Dict[str, Any]:
+    """A scenario file's content as a dict (any Python >= 3.9; no TOML package needed), to
+    change and pass to ``simulate``::
+
+        s = dc.read_scenario("scenarios/random_disc.toml")
+        s["duration"] = 5.0
+        s["sensing_range"] = 8.0
+        sim = dc.simulate(s)
+    """
+    return _native.read_scenario(os.fspath(path))
 
 
 def methods() -> List[str]:
