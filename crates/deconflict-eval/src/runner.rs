@@ -45,7 +45,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::campaign::{Campaign, RunSpec};
 use deconflict_sim::{
-    write_whole, DesiredController, DirLock, Metrics, SimError, VehicleMetrics, World,
+    closest_approach_within_step, write_whole, DesiredController, DirLock, Metrics, SimError,
+    VehicleMetrics, World,
 };
 
 use crate::results::ResultRow;
@@ -185,6 +186,8 @@ struct Tracker {
     pairs: BTreeSet<(usize, usize)>,
     inside: BTreeSet<(usize, usize)>,
     inside_next: BTreeSet<(usize, usize)>,
+    /// Pairs inside their separation only between the last two instants.
+    dipped: BTreeSet<(usize, usize)>,
     events: usize,
     time_inside: f64,
     first_free: Option<f64>,
@@ -209,6 +212,7 @@ impl Tracker {
             pairs: BTreeSet::new(),
             inside: BTreeSet::new(),
             inside_next: BTreeSet::new(),
+            dipped: BTreeSet::new(),
             events: 0,
             time_inside: 0.0,
             first_free: None,
@@ -250,6 +254,17 @@ impl Tracker {
                 }
                 self.pairs.insert(*p);
             }
+            // Entries between the last two instants (as the world's metrics count them).
+            for p in &self.dipped {
+                if !self.inside_next.contains(p) {
+                    self.events += 1;
+                    self.pairs.insert(*p);
+                }
+            }
+            self.dipped.clear();
+            if flown {
+                self.sweep_step(w);
+            }
             core::mem::swap(&mut self.inside, &mut self.inside_next);
             if flown {
                 self.time_inside += self.inside.len() as f64 * w.settings().dt;
@@ -283,6 +298,48 @@ impl Tracker {
                     let progress = v.desired.progress(&v.start, &states[i]).unwrap_or(0.0);
                     self.extra_at_goal[i] = Some(states[i].speed * t - progress);
                 }
+            }
+        }
+    }
+}
+
+impl Tracker {
+    /// The continuous-time part of the coming step for the pairs with a cooperative member
+    /// (mixed runs; the world's metrics do the same for the others): closest approaches
+    /// inside the step and passes inside the separation between the instants
+    /// ([`closest_approach_within_step`]), skipping pairs too far apart to matter.
+    fn sweep_step(&mut self, w: &World) {
+        let (states, steps, vehicles) = (w.states(), w.steps(), w.vehicles());
+        let (t, dt) = (w.time(), w.settings().dt);
+        let so_far = self.min_separation.unwrap_or(f64::INFINITY);
+        let mut best: Option<(f64, f64)> = None;
+        for i in 0..states.len() {
+            for j in i + 1..states.len() {
+                if !(self.cooperative[i] || self.cooperative[j]) {
+                    continue;
+                }
+                let d_sep = vehicles[i].radius + vehicles[j].radius;
+                let (a, b) = (&states[i], &states[j]);
+                let d = (b.position - a.position).length();
+                if d < d_sep || d - (a.speed + b.speed) * dt >= d_sep.max(so_far) {
+                    continue;
+                }
+                let hit =
+                    closest_approach_within_step(a, steps[i].command.u, b, steps[j].command.u, dt);
+                if let Some(h) = hit {
+                    if best.is_none_or(|b| h.distance < b.0) {
+                        best = Some((h.distance, h.offset));
+                    }
+                    if h.distance < d_sep {
+                        self.dipped.insert((i, j));
+                    }
+                }
+            }
+        }
+        if let Some((distance, offset)) = best {
+            if distance < so_far {
+                self.min_separation = Some(distance);
+                self.min_separation_time = Some(t + offset);
             }
         }
     }

@@ -36,7 +36,7 @@ pub use error::{one_line, SimError};
 pub use files::{write_whole, DirLock, WholeFile, LOCK_FILE};
 pub use generators::{DesiredPlan, Generator, GoalPoint, HeadingRule, VehiclePlan};
 pub use grid::Grid;
-pub use integrate::advance;
+pub use integrate::{advance, closest_approach_within_step, StepApproach, SWEEP_TOLERANCE};
 pub use live_spec::{ExitSpec, HorizonSpec, LiveSpec};
 pub use methods::{Method, MethodOptions, Registry, LIVE_LAW, NO_AVOIDANCE, PAPER_LAW};
 pub use metrics::{Collisions, Metrics, MinSeparation, PairObservation, VehicleMetrics};

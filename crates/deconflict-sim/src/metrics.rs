@@ -4,6 +4,14 @@
 //! Time integrals use the rectangle rule over the flown steps [t_k, t_k + Δt), k < K.
 //! Pair quantities (separation, collisions, conflicts) cover the pairs that sense each other:
 //! all pairs in all-to-all mode; pairs within the sensing range otherwise.
+//!
+//! The minimum separation and the collision entries are continuous in time: besides the
+//! instants, each flown step sweeps the pairs close enough to matter along the arcs both
+//! vehicles fly ([`crate::closest_approach_within_step`], accurate to
+//! [`crate::SWEEP_TOLERANCE`] relative), so a pair that passes through d_sep — or through
+//! each other — between two samples is a collision, and the closest approach between the
+//! samples is the minimum. Pair-seconds inside d_sep and the conflict bookkeeping stay
+//! sampled at the instants (a pass inside d_sep shorter than a step adds no pair-seconds).
 
 use deconflict::VehicleState;
 use rayon::prelude::*;
@@ -231,6 +239,9 @@ pub struct Metrics {
     /// a set: dense starts can have 10⁵ colliding pairs, rebuilt every step).
     colliding_now: Vec<(u32, u32)>,
     colliding_next: Vec<(u32, u32)>,
+    /// Pairs that passed inside their separation during the last flown step although they
+    /// were outside at its start, sorted (continuous-time detection).
+    dipped: Vec<(u32, u32)>,
     first_conflict_free_time: Option<f64>,
     relapses: usize,
     flown_time: f64,
@@ -317,6 +328,15 @@ impl Metrics {
                 self.entered.push(p);
             }
         }
+        // Entries between the instants: pairs that dipped inside during the last step and
+        // are outside again now (inside now, the entry was just counted above).
+        for &p in &self.dipped {
+            if self.colliding_next.binary_search(&p).is_err() {
+                self.collisions.events += 1;
+                self.entered.push(p);
+            }
+        }
+        self.dipped.clear();
         if self.entered.len() >= 2 * self.compacted + 1024 {
             self.entered.sort_unstable();
             self.entered.dedup();
@@ -329,6 +349,31 @@ impl Metrics {
             self.dt = at.dt;
             self.flown_steps += 1;
         }
+    }
+
+    /// The continuous-time part of the coming step (after [`Metrics::combine`] of its start
+    /// instant): `closest` = (distance, offset into the step, i, j) of the closest approach
+    /// strictly inside the step, if any; `dips`, sorted, the pairs that pass inside their
+    /// separation inside the step having been outside at its start. Their entries are
+    /// counted at the next instant unless the pair is still inside then (and so counted as an
+    /// entry there).
+    pub(crate) fn combine_interior(
+        &mut self,
+        at: PairObservation,
+        closest: Option<(f64, f64, u32, u32)>,
+        dips: &[(u32, u32)],
+    ) {
+        if let Some((distance, offset, i, j)) = closest {
+            if self.min_separation.is_none_or(|m| distance < m.distance) {
+                self.min_separation = Some(MinSeparation {
+                    distance,
+                    pair: [i, j],
+                    time: at.t + offset,
+                });
+            }
+        }
+        self.dipped.clear();
+        self.dipped.extend_from_slice(dips);
     }
 
     /// Swaps what is kept for the vehicles at positions a and b (the world re-sorting).
@@ -346,7 +391,7 @@ impl Metrics {
             let (a, b) = (new_position[i as usize], new_position[j as usize]);
             (a.min(b), a.max(b))
         };
-        for list in [&mut self.colliding_now, &mut self.entered] {
+        for list in [&mut self.colliding_now, &mut self.entered, &mut self.dipped] {
             for p in list.iter_mut() {
                 *p = renumber(*p);
             }

@@ -15,7 +15,7 @@ use std::sync::Mutex;
 use crate::desired::DesiredController;
 use crate::error::SimError;
 use crate::grid::Grid;
-use crate::integrate::advance;
+use crate::integrate::{advance, closest_approach_within_step};
 use crate::metrics::{observe_item, Accumulator, Metrics, PairObservation, Scan};
 use crate::policy::{command, Avoidance, Command, Deconflict, Scratch};
 use crate::vehicle::{for_each_chunk, CHUNK};
@@ -163,6 +163,12 @@ pub struct World {
     pair_d_sep: Option<f64>,
     /// Colliding-pair runs of this step: (first vehicle, worker, start, end).
     segments: Vec<(usize, usize, usize, usize)>,
+    /// Pairs that may come closer inside the coming step than at its ends (gathered from
+    /// the workers), and their swept closest approaches (see [`World::sweep_close_pairs`]).
+    close: Vec<ClosePair>,
+    approaches: Vec<Option<(f64, f64)>>,
+    /// Pairs found inside their separation only between two instants, this step.
+    dips: Vec<(u32, u32)>,
     /// Keeping the storage order spatial as vehicles fly ([`World::keep_spatial_order`]).
     order: SpatialOrder,
 }
@@ -224,6 +230,18 @@ struct Worker {
     pairs: Vec<(u32, u32)>,
     /// Which runs of `pairs` came from which item: (first vehicle, start, end).
     segments: Vec<(usize, usize, usize)>,
+    /// Pairs (i, j > i) close enough to matter inside the coming step.
+    close: Vec<ClosePair>,
+}
+
+/// A sensed pair (i, j > i) that the coming step may bring inside its separation or below
+/// the closest approach so far: within `max(d_sep, min(nearest, closest so far)) + (v_i +
+/// v_j) Δt` at the start of the step (no pair moves more than that apart or together in Δt).
+#[derive(Clone, Copy, Debug)]
+struct ClosePair {
+    i: u32,
+    j: u32,
+    d_sep: f64,
 }
 
 impl Worker {
@@ -234,6 +252,7 @@ impl Worker {
             sensed: Vec::new(),
             pairs: Vec::new(),
             segments: Vec::new(),
+            close: Vec::new(),
         })
     }
 }
@@ -253,6 +272,8 @@ struct StepContext<'a> {
     pair_d_sep: Option<f64>,
     params: Params,
     at: PairObservation,
+    /// The closest approach of the run before this instant (∞ at first).
+    prior_min: f64,
 }
 
 impl StepContext<'_> {
@@ -282,11 +303,12 @@ impl StepContext<'_> {
         let own = &states[i];
         let vehicle = &self.vehicles[i];
         let own_entry = &self.sensed[i];
-        let mut pairs = PairScan::new(i, own, own_entry.velocity());
+        let sweep_dt = if self.at.last { 0.0 } else { self.at.dt };
+        let mut pairs = PairScan::new(i, own, own_entry.velocity(), sweep_dt, self.prior_min);
         let sensing = if self.shared {
             for (j, n) in self.sensed.iter().enumerate() {
                 if j != i {
-                    pairs.observe(j as u32, n, &mut w.pairs);
+                    pairs.observe(j as u32, n, &mut w.pairs, &mut w.close);
                 }
             }
             Sensing::shared(self.sensed, i)
@@ -328,7 +350,7 @@ impl StepContext<'_> {
                     Some(d) => d,
                     None => vehicle.radius + self.vehicles[j as usize].radius,
                 });
-                pairs.observe(j, &n, &mut w.pairs);
+                pairs.observe(j, &n, &mut w.pairs, &mut w.close);
                 w.sensed.push(n);
             }
             Sensing::list(&w.sensed).with_own(own_entry)
@@ -366,17 +388,27 @@ struct PairScan {
     velocity: Vec2,
     speed_sq: f64,
     nearest_sq: f64,
+    /// `nearest_sq.sqrt()`, updated with it.
+    nearest: f64,
+    /// Own speed, and the coming step (0 at the last instant: nothing is flown).
+    speed: f64,
+    sweep_dt: f64,
+    prior_min: f64,
     step: VehicleStep,
 }
 
 impl PairScan {
-    fn new(i: usize, own: &VehicleState, velocity: Vec2) -> Self {
+    fn new(i: usize, own: &VehicleState, velocity: Vec2, sweep_dt: f64, prior_min: f64) -> Self {
         PairScan {
             i,
             position: own.position,
             velocity,
             speed_sq: velocity.length_squared(),
             nearest_sq: f64::INFINITY,
+            nearest: f64::INFINITY,
+            speed: own.speed,
+            sweep_dt,
+            prior_min,
             step: VehicleStep {
                 command: Command::default(),
                 nearest: f64::INFINITY,
@@ -394,7 +426,13 @@ impl PairScan {
     }
 
     #[inline]
-    fn observe(&mut self, j: u32, n: &Sensed, pairs: &mut Vec<(u32, u32)>) {
+    fn observe(
+        &mut self,
+        j: u32,
+        n: &Sensed,
+        pairs: &mut Vec<(u32, u32)>,
+        close: &mut Vec<ClosePair>,
+    ) {
         let step = &mut self.step;
         step.sensed += 1;
         let r = n.position() - self.position;
@@ -402,6 +440,7 @@ impl PairScan {
         let d_sq = r.length_squared();
         if d_sq < self.nearest_sq {
             self.nearest_sq = d_sq;
+            self.nearest = d_sq.sqrt();
             step.nearest_index = j;
         }
         if d_sq < d_sep * d_sep {
@@ -409,7 +448,22 @@ impl PairScan {
                 step.collisions_above += 1;
                 pairs.push((self.i as u32, j));
             }
-        } else if !step.conflicted {
+            return;
+        }
+        if j as usize > self.i && self.sweep_dt > 0.0 {
+            // Inside the step the pair can matter only if it can get below d_sep or below
+            // the closest approach (which is at most this vehicle's nearest distance now).
+            let reach = (self.speed + n.speed()) * self.sweep_dt;
+            let within = d_sep.max(self.nearest.min(self.prior_min)) + reach;
+            if d_sq < within * within {
+                close.push(ClosePair {
+                    i: self.i as u32,
+                    j,
+                    d_sep,
+                });
+            }
+        }
+        if !step.conflicted {
             let v = self.velocity - n.velocity();
             let floor = RELATIVE_SPEED_FLOOR
                 * RELATIVE_SPEED_FLOOR
@@ -458,6 +512,9 @@ impl World {
             sensed: Vec::new(),
             pair_d_sep,
             segments: Vec::new(),
+            close: Vec::new(),
+            approaches: Vec::new(),
+            dips: Vec::new(),
             order: SpatialOrder {
                 keep: false,
                 sorted_at: 0,
@@ -627,11 +684,16 @@ impl World {
             pair_d_sep: self.pair_d_sep,
             params,
             at,
+            prior_min: self
+                .metrics
+                .min_separation()
+                .map_or(f64::INFINITY, |m| m.distance),
         };
         let pool = &self.workers;
         for w in lock(pool).iter_mut() {
             w.pairs.clear();
             w.segments.clear();
+            w.close.clear();
         }
         let run_item = |first: usize,
                         steps: &mut [VehicleStep],
@@ -680,9 +742,82 @@ impl World {
             .iter()
             .flat_map(|&(_, k, a, b)| workers[k].pairs[a..b].iter().copied());
         self.metrics.combine(at, pairs);
+        self.close.clear();
+        for w in workers.iter() {
+            self.close.extend_from_slice(&w.close);
+        }
         drop(workers);
+        if !at.last {
+            self.sweep_close_pairs(at);
+        }
         self.metrics
             .observe_cross_track(&self.vehicles, &self.states);
+    }
+
+    /// Continuous-time pair metrics: each close pair's closest approach inside the coming
+    /// step, on the arcs both vehicles will fly ([`closest_approach_within_step`]). The
+    /// closest of them (below the sampled minimum) becomes the run's minimum separation, and
+    /// pairs that pass inside their separation between two instants count as collisions.
+    ///
+    /// A cheap bound skips most pairs first: |r(τ)| ≥ |r₀ + ṙ₀ τ| − M τ²/2 with M the
+    /// relative acceleration bound, so a pair whose straight-line closest approach stays
+    /// above both d_sep and the minimum so far by M Δt²/2 cannot matter. Pairs are swept in
+    /// parallel when there are many; the results are reduced in pair order, so the outcome
+    /// does not depend on the thread count.
+    fn sweep_close_pairs(&mut self, at: PairObservation) {
+        let dt = at.dt;
+        let so_far = self
+            .metrics
+            .min_separation()
+            .map_or(f64::INFINITY, |m| m.distance);
+        let (states, steps, sensed) = (&self.states, &self.steps, &self.sensed);
+        let sweep = |c: &ClosePair| -> Option<(f64, f64)> {
+            let (i, j) = (c.i as usize, c.j as usize);
+            let (a, b) = (&states[i], &states[j]);
+            let (u_a, u_b) = (steps[i].command.u, steps[j].command.u);
+            let r = b.position - a.position;
+            let w = sensed[j].velocity() - sensed[i].velocity();
+            let ww = w.length_squared();
+            let tau = if ww > 0.0 {
+                (-r.dot(w) / ww).clamp(0.0, dt)
+            } else {
+                0.0
+            };
+            let curvature = a.speed * u_a.abs() + b.speed * u_b.abs();
+            let straight = (r + w * tau).length() - 0.5 * curvature * dt * dt;
+            if straight >= c.d_sep.max(so_far) {
+                return None;
+            }
+            closest_approach_within_step(a, u_a, b, u_b, dt).map(|h| (h.distance, h.offset))
+        };
+        self.approaches.clear();
+        self.approaches.resize(self.close.len(), None);
+        if self.close.len() <= CHUNK {
+            for (slot, c) in self.approaches.iter_mut().zip(&self.close) {
+                *slot = sweep(c);
+            }
+        } else {
+            self.approaches
+                .par_iter_mut()
+                .zip(self.close.par_iter())
+                .for_each(|(slot, c)| *slot = sweep(c));
+        }
+        let mut best: Option<(f64, f64, u32, u32)> = None;
+        self.dips.clear();
+        for (c, hit) in self.close.iter().zip(&self.approaches) {
+            let Some((distance, offset)) = *hit else {
+                continue;
+            };
+            let key = (distance, c.i.min(c.j), c.i.max(c.j));
+            if best.is_none_or(|b| (key.0, key.1, key.2) < (b.0, b.2, b.3)) {
+                best = Some((distance, offset, key.1, key.2));
+            }
+            if distance < c.d_sep {
+                self.dips.push((c.i, c.j));
+            }
+        }
+        self.dips.sort_unstable();
+        self.metrics.combine_interior(at, best, &self.dips);
     }
 
     /// Keeps the vehicles in spatial order during the run (off by default).

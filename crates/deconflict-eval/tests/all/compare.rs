@@ -429,17 +429,23 @@ fn rows_without_run_index(text: &str) -> Vec<String> {
         .collect()
 }
 
-/// Adding `deconflict-live` leaves every other method's results as they were: the smoke
-/// campaign's rows of the methods that existed before it (golden file written by the build
-/// of commit c19a160, before the extension) are byte-identical, the run index aside.
+/// Adding `deconflict-live` leaves every other method's results as they were, and the
+/// continuous-time pair metrics (issue 11, defect 1) change only what they must: the smoke
+/// campaign's rows of the methods that existed before the extension (golden file written by
+/// the build of commit c19a160, which sampled pairs at the instants only) are byte-identical,
+/// the run index aside, except in the minimum separation and its time (which can only go
+/// down: the sweep includes every sampled instant) and the collision pairs and entries (which
+/// can only go up: a pair inside between two instants is a collision).
 #[test]
 fn existing_methods_rows_are_unchanged_by_the_extension() {
     let golden = include_str!("../golden/smoke-results-c19a160.csv");
+    let header = results_header();
     assert_eq!(
         golden.lines().next().unwrap(),
-        results_header(),
+        header,
         "the results header changed"
     );
+    let columns: Vec<&str> = header.split(',').skip(1).collect();
     let dir = tempfile::tempdir().unwrap();
     run_campaign(&smoke(), dir.path(), None, &quiet).unwrap();
     let now = String::from_utf8(results(dir.path())).unwrap();
@@ -449,9 +455,33 @@ fn existing_methods_rows_are_unchanged_by_the_extension() {
         .filter(|row| !row.starts_with("deconflict-live,"))
         .collect();
     assert_eq!(before.len(), kept.len());
+    let (mut lower, mut more_collisions) = (0, 0);
     for (b, k) in before.iter().zip(&kept) {
-        assert_eq!(b, k);
+        for ((name, old), new) in columns.iter().zip(b.split(',')).zip(k.split(',')) {
+            if old == new {
+                continue;
+            }
+            let (old_v, new_v): (f64, f64) = (old.parse().unwrap(), new.parse().unwrap());
+            match *name {
+                "min_separation" => {
+                    assert!(new_v < old_v, "{name}: {old} -> {new} in {b}");
+                    lower += 1;
+                }
+                "min_separation_time" => {}
+                "collision_pairs" | "collision_events" => {
+                    assert!(new_v > old_v, "{name}: {old} -> {new} in {b}");
+                    more_collisions += 1;
+                }
+                _ => panic!("{name} changed: {old} -> {new} in {b}"),
+            }
+        }
     }
+    // The sweep finds closer approaches between the instants in many runs (58 of 126 with
+    // this build), and collisions the samples missed in some (the heading-band baseline).
+    assert!(
+        lower > 0 && more_collisions > 0,
+        "{lower} {more_collisions}"
+    );
     // And the new method is there, once per (family, n, seed).
     let live = rows_without_run_index(&now)
         .into_iter()
