@@ -321,7 +321,7 @@ impl Tracker {
                 let d_sep = vehicles[i].radius + vehicles[j].radius;
                 let (a, b) = (&states[i], &states[j]);
                 let d = (b.position - a.position).length();
-                if d < d_sep || d - (a.speed + b.speed) * dt >= d_sep.max(so_far) {
+                if d - (a.speed + b.speed) * dt >= d_sep.max(so_far) {
                     continue;
                 }
                 let hit =
@@ -330,7 +330,7 @@ impl Tracker {
                     if best.is_none_or(|b| h.distance < b.0) {
                         best = Some((h.distance, h.offset));
                     }
-                    if h.distance < d_sep {
+                    if h.distance < d_sep && d >= d_sep {
                         self.dipped.insert((i, j));
                     }
                 }

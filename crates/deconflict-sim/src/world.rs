@@ -234,8 +234,8 @@ struct Worker {
     close: Vec<ClosePair>,
 }
 
-/// A sensed pair (i, j > i) that the coming step may bring inside its separation or below
-/// the closest approach so far: within `max(d_sep, min(nearest, closest so far)) + (v_i +
+/// A sensed pair (i, j > i), inside its separation or not, that the coming step may bring
+/// inside its separation or below the closest approach so far: within `max(d_sep, min(nearest, closest so far)) + (v_i +
 /// v_j) Δt` at the start of the step (no pair moves more than that apart or together in Δt).
 #[derive(Clone, Copy, Debug)]
 struct ClosePair {
@@ -443,12 +443,10 @@ impl PairScan {
             self.nearest = d_sq.sqrt();
             step.nearest_index = j;
         }
-        if d_sq < d_sep * d_sep {
-            if j as usize > self.i {
-                step.collisions_above += 1;
-                pairs.push((self.i as u32, j));
-            }
-            return;
+        let inside = d_sq < d_sep * d_sep;
+        if inside && j as usize > self.i {
+            step.collisions_above += 1;
+            pairs.push((self.i as u32, j));
         }
         if j as usize > self.i && self.sweep_dt > 0.0 {
             // Inside the step the pair can matter only if it can get below d_sep or below
@@ -463,7 +461,7 @@ impl PairScan {
                 });
             }
         }
-        if !step.conflicted {
+        if !inside && !step.conflicted {
             let v = self.velocity - n.velocity();
             let floor = RELATIVE_SPEED_FLOOR
                 * RELATIVE_SPEED_FLOOR
@@ -812,7 +810,9 @@ impl World {
             if best.is_none_or(|b| (key.0, key.1, key.2) < (b.0, b.2, b.3)) {
                 best = Some((distance, offset, key.1, key.2));
             }
-            if distance < c.d_sep {
+            let (a, b) = (&self.states[c.i as usize], &self.states[c.j as usize]);
+            let outside_at_start = (b.position - a.position).length_squared() >= c.d_sep * c.d_sep;
+            if distance < c.d_sep && outside_at_start {
                 self.dips.push((c.i, c.j));
             }
         }

@@ -3,6 +3,7 @@
 
 mod allocation;
 mod common;
+mod continuous;
 mod determinism;
 mod live;
 mod metrics;
