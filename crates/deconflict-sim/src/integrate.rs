@@ -76,7 +76,7 @@ pub fn closest_approach_within_step(
     u_b: f64,
     dt: f64,
 ) -> Option<StepApproach> {
-    if !(dt > 0.0) {
+    if dt.is_nan() || dt <= 0.0 {
         return None;
     }
     let relative = |tau: f64| advance(b, u_b, tau).position - advance(a, u_a, tau).position;

@@ -147,7 +147,11 @@ impl Controller {
             // One cheap test for the common case (a NaN or ∞ anywhere makes the sum NaN);
             // the named error only on the slow path.
             let sum = (n.position.x + n.position.y) + (n.heading + n.speed) + n.d_sep;
-            let plausible = (sum * 0.0 == 0.0) & (n.speed >= 0.0) & (n.d_sep > 0.0);
+            let largest = (n.position.x.abs().max(n.position.y.abs())).max(n.speed.max(n.d_sep));
+            let plausible = (sum * 0.0 == 0.0)
+                & (n.speed >= 0.0)
+                & (n.d_sep > 0.0)
+                & (largest <= crate::state::MAX_MAGNITUDE);
             if !plausible {
                 check_sensed(n).map_err(|e| e.for_neighbour(index))?;
             }
@@ -367,6 +371,11 @@ impl Controller {
 /// heading and speed, so it is finite when they are).
 fn check_sensed(n: &Sensed) -> Result<(), Error> {
     n.state().validate()?;
-    check("d_sep", n.d_sep, |d| d > 0.0, "d_sep > 0")?;
+    check(
+        "d_sep",
+        n.d_sep,
+        |d| d > 0.0 && d <= crate::state::MAX_MAGNITUDE,
+        "0 < d_sep <= 1e30",
+    )?;
     Ok(())
 }

@@ -86,7 +86,7 @@ pub use law::{control_function, Piece};
 pub use live::{Exit, Live};
 pub use params::{Params, Saturation};
 pub use sensing::{Sensed, Sensing};
-pub use state::VehicleState;
+pub use state::{VehicleState, MAX_MAGNITUDE};
 pub use union::{Gammas, Situation, TaggedArc, Turn, UnitedArc};
 
 /// Angles: wrapping to (−π, π] and [0, 2π), arcs of headings.

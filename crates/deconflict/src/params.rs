@@ -94,12 +94,23 @@ impl Params {
         Ok(params)
     }
 
-    /// Checks every field: finite, d_sep > 0, u_max ≥ 0, ε > 0, 0 ≤ right_fraction ≤ 1, and
+    /// Checks every field: finite, 0 < d_sep ≤ 1e30, 0 ≤ u_max ≤ 1e30, ε > 0, 0 ≤ right_fraction ≤ 1, and
     /// the extension's options ([`Live::validate`]).
     pub fn validate(&self) -> Result<(), Error> {
         self.live.validate()?;
-        check("d_sep", self.d_sep, |d| d > 0.0, "d_sep > 0")?;
-        check("u_max", self.u_max, |u| u >= 0.0, "u_max >= 0")?;
+        let max = crate::state::MAX_MAGNITUDE;
+        check(
+            "d_sep",
+            self.d_sep,
+            |d| d > 0.0 && d <= max,
+            "0 < d_sep <= 1e30",
+        )?;
+        check(
+            "u_max",
+            self.u_max,
+            |u| (0.0..=max).contains(&u),
+            "0 <= u_max <= 1e30",
+        )?;
         check("epsilon", self.epsilon, |e| e > 0.0, "epsilon > 0")?;
         if let Saturation::Asymmetric { right_fraction } = self.saturation {
             check(

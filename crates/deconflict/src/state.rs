@@ -9,6 +9,17 @@
 use crate::error::{check, Error};
 use crate::geometry::Vec2;
 
+/// The working range of lengths and speeds: positions, speeds and separations larger than
+/// this in magnitude are rejected by [`VehicleState::validate`], [`crate::Params::validate`]
+/// and every control call, with an error naming the field.
+///
+/// The cone geometry multiplies squared lengths and speeds (|r|² |v|² and the like); within
+/// 1e30 those products stay below 1e120, far from f64's overflow at 1.8e308, so every
+/// decision is finite (the robustness property tests draw magnitudes up to this bound). A
+/// head-on pair at speed 1e305 would overflow and be reported conflict-free. Units are the
+/// caller's: scale metres to kilometres, or the reverse, to stay within it.
+pub const MAX_MAGNITUDE: f64 = 1e30;
+
 /// What a controller knows of one vehicle: position r (eq. (3)), heading ψ and speed v.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -39,12 +50,19 @@ impl VehicleState {
         }
     }
 
-    /// Checks a state: every value finite, `speed ≥ 0`; the error names the field.
+    /// Checks a state: every value finite, `|x|, |y| ≤` [`MAX_MAGNITUDE`] and
+    /// `0 ≤ speed ≤` [`MAX_MAGNITUDE`]; the error names the field.
     pub fn validate(&self) -> Result<(), Error> {
-        check("x", self.position.x, |_| true, "finite")?;
-        check("y", self.position.y, |_| true, "finite")?;
+        let within = |v: f64| v.abs() <= MAX_MAGNITUDE;
+        check("x", self.position.x, within, "|x| <= 1e30")?;
+        check("y", self.position.y, within, "|y| <= 1e30")?;
         check("heading", self.heading, |_| true, "finite")?;
-        check("speed", self.speed, |v| v >= 0.0, "speed >= 0")?;
+        check(
+            "speed",
+            self.speed,
+            |v| (0.0..=MAX_MAGNITUDE).contains(&v),
+            "0 <= speed <= 1e30",
+        )?;
         Ok(())
     }
 

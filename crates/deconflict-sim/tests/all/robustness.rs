@@ -6,24 +6,34 @@ use deconflict_sim::{ConstantTurn, World};
 use crate::common::{paper_settings, vehicle};
 
 /// Regression (issue 11): vehicles 1e20 or ±1.5e308 apart overflowed the sensing grid's
-/// cell count and panicked (index out of bounds), with or without a sensing range. They fly,
-/// never sense each other within a range, and keep their distance (no collision).
+/// cell count and panicked (index out of bounds), with or without a sensing range. Within the
+/// working range (|x| ≤ `MAX_MAGNITUDE` = 1e30) they fly, never sense each other within a
+/// range, and keep their distance (no collision); beyond it the world is refused with an
+/// error naming the vehicle and the coordinate (defect 3).
 #[test]
 fn vehicles_far_apart_fly_without_panic() {
-    for far in [1e20, 1.5e308] {
+    for far in [1e20, deconflict::MAX_MAGNITUDE, 1.5e30, 1.5e308] {
         for range in [None, Some(10.0)] {
             let a = VehicleState::at(-far, 0.0);
             let b = VehicleState::at(far, 0.0).with_heading(std::f64::consts::PI);
             let mut settings = paper_settings(0.05);
             settings.sensing_range = range;
-            let mut world = World::new(
+            let world = World::new(
                 settings,
                 vec![
                     vehicle(0, a, ConstantTurn { rate: 0.0 }),
                     vehicle(1, b, ConstantTurn { rate: 0.0 }),
                 ],
-            )
-            .unwrap();
+            );
+            if far > deconflict::MAX_MAGNITUDE {
+                let Err(e) = world else {
+                    panic!("far = {far}: a world beyond MAX_MAGNITUDE was accepted")
+                };
+                let e = e.to_string();
+                assert!(e.contains("vehicle 0") && e.contains('x'), "{e}");
+                continue;
+            }
+            let mut world = world.unwrap();
             world.run(|_| Ok(())).unwrap();
             let m = world.metrics();
             assert!(

@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 
 use deconflict::{
-    Controller, ErrorKind, Params, Saturation, Sensed, Situation, Vec2, VehicleState,
+    Controller, ErrorKind, Params, Saturation, Sensed, Situation, Vec2, VehicleState, MAX_MAGNITUDE,
 };
 use proptest::prelude::*;
 
@@ -186,9 +186,10 @@ fn own_state_is_checked_first() {
     assert_eq!((err.field, err.neighbour), ("heading", None));
 }
 
-/// Far beyond ±1e6: extreme finite values (up to ±f64::MAX, subnormal d_sep and ε) still give
-/// Ok with a finite u in [−u_max, u_max] and finite γ± with γ⁺ + γ⁻ ≥ 0. The crate promises
-/// this for every finite input (error.rs); differences of positions may overflow to ±∞ inside.
+/// Far beyond ±1e6, to the edges of the working range (`MAX_MAGNITUDE` = 1e30, subnormal
+/// d_sep and ε): Ok with a finite u in [−u_max, u_max] and finite γ± with γ⁺ + γ⁻ ≥ 0.
+/// Beyond it (issue 11, defect 3: a head-on pair at speed 1e305 was reported conflict-free,
+/// and speeds from ~7e214 gave NaN γ±) every call is an error naming the field.
 #[test]
 fn extreme_finite_values_never_give_nan() {
     let coordinates = [
@@ -197,15 +198,19 @@ fn extreme_finite_values_never_give_nan() {
         1e-300,
         1.0,
         1e10,
-        1e200,
+        1e25,
+        MAX_MAGNITUDE / 2.0,
         1e300,
-        f64::MAX,
-        -f64::MAX,
     ];
-    let speeds = [0.0, 5e-324, 1.0, 1e300, f64::MAX];
+    let speeds = [0.0, 5e-324, 1.0, 1e20, MAX_MAGNITUDE, 7e214, f64::MAX];
     let headings = [0.0, 1.0, 1e300, f64::MAX];
-    let separations = [5e-324, 1.0, 1e300, f64::MAX];
-    let limits = [(0.0, 0.1), (1.0, 5e-324), (1.0, 0.1), (f64::MAX, f64::MAX)];
+    let separations = [5e-324, 1.0, 1e20, MAX_MAGNITUDE, 1e300];
+    let limits = [
+        (0.0, 0.1),
+        (1.0, 5e-324),
+        (1.0, 0.1),
+        (MAX_MAGNITUDE, f64::MAX),
+    ];
     for &x in &coordinates {
         for &v in &speeds {
             for &h in &headings {
@@ -218,14 +223,26 @@ fn extreme_finite_values_never_give_nan() {
                             saturation: Saturation::Symmetric,
                             ..Params::default()
                         }
-                        .validated()
-                        .unwrap();
+                        .validated();
+                        if d_sep > MAX_MAGNITUDE {
+                            assert_eq!(p.unwrap_err().field, "d_sep");
+                            continue;
+                        }
+                        let p = p.unwrap();
                         let own = VehicleState::at(-x, 0.5 * x).with_heading(h);
                         let other = VehicleState::at(x, -x).with_heading(2.0).with_speed(v);
-                        let d = Controller::new(p)
-                            .unwrap()
-                            .decide(&own, 0.5, &as_sensed(&[other, own], d_sep))
-                            .unwrap();
+                        let d = Controller::new(p).unwrap().decide(
+                            &own,
+                            0.5,
+                            &as_sensed(&[other, own], d_sep),
+                        );
+                        // 0.5 x and −x: within range exactly when x ≤ MAX_MAGNITUDE.
+                        if x > MAX_MAGNITUDE || v > MAX_MAGNITUDE {
+                            let e = d.unwrap_err();
+                            assert!(["x", "y", "speed"].contains(&e.field), "{e}");
+                            continue;
+                        }
+                        let d = d.unwrap();
                         let ok = d.u.is_finite()
                             && d.u.abs() <= u_max
                             && d.gammas.gamma_plus.is_finite()
@@ -236,5 +253,42 @@ fn extreme_finite_values_never_give_nan() {
                 }
             }
         }
+    }
+}
+
+/// At the edge of the working range the geometry is still right: a head-on pair 10·s apart
+/// at speed s with d_sep = s is in conflict, and a pair passing 3 s apart is not, for every
+/// scale s up to 1e30 (the reviewer's 1e305 is rejected above).
+#[test]
+fn head_on_conflicts_are_seen_at_every_scale() {
+    for s in [1e-30, 1e-10, 1.0, 1e10, 1e20, 1e29, MAX_MAGNITUDE / 10.0] {
+        let params = Params {
+            d_sep: s,
+            ..Params::default()
+        }
+        .validated()
+        .unwrap();
+        let mut c = Controller::new(params).unwrap();
+        let own = VehicleState::at(0.0, 0.0).with_speed(s);
+        let head_on = Sensed::new(
+            &VehicleState::at(10.0 * s, 0.0)
+                .with_heading(PI)
+                .with_speed(s),
+            s,
+        );
+        let passing = Sensed::new(
+            &VehicleState::at(10.0 * s, 3.0 * s)
+                .with_heading(PI)
+                .with_speed(s),
+            s,
+        );
+        assert!(
+            c.decide(&own, 0.0, &[head_on]).unwrap().in_conflict(),
+            "scale {s}"
+        );
+        assert!(
+            !c.decide(&own, 0.0, &[passing]).unwrap().in_conflict(),
+            "scale {s}"
+        );
     }
 }

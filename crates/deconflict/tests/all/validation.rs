@@ -152,12 +152,31 @@ fn vehicle_state_is_validated() {
         "v = 0: a static obstacle"
     );
     assert!(
-        VehicleState::at(-1e300, 1e300)
+        VehicleState::at(-1e30, 1e30)
             .with_heading(1e300)
-            .with_speed(1e300)
+            .with_speed(1e30)
             .validate()
             .is_ok(),
-        "any finite value"
+        "the working range, any finite heading"
+    );
+    // Beyond the working range (issue 11, defect 3): named errors, not wrong geometry.
+    for (state, field) in [
+        (VehicleState::at(1.5e30, 0.0), "x"),
+        (VehicleState::at(0.0, -1e300), "y"),
+        (VehicleState::at(0.0, 0.0).with_speed(1e305), "speed"),
+        (VehicleState::at(0.0, 0.0).with_speed(7e214), "speed"),
+    ] {
+        assert_field(state.validate(), field, "beyond MAX_MAGNITUDE");
+    }
+    assert_field(
+        with_params(1e31, 1.0, 0.1, Saturation::Symmetric),
+        "d_sep",
+        "d_sep beyond MAX_MAGNITUDE",
+    );
+    assert_field(
+        with_params(2.0, f64::MAX, 0.1, Saturation::Symmetric),
+        "u_max",
+        "u_max beyond MAX_MAGNITUDE",
     );
 }
 
