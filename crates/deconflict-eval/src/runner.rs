@@ -321,7 +321,8 @@ impl Tracker {
                 let d_sep = vehicles[i].radius + vehicles[j].radius;
                 let (a, b) = (&states[i], &states[j]);
                 let d = (b.position - a.position).length();
-                if d - (a.speed + b.speed) * dt >= d_sep.max(so_far) {
+                let limit = if d < d_sep { so_far } else { d_sep.max(so_far) };
+                if d - (a.speed + b.speed) * dt >= limit {
                     continue;
                 }
                 let hit =

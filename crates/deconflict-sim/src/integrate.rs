@@ -27,18 +27,18 @@ pub fn advance(state: &VehicleState, u: f64, dt: f64) -> VehicleState {
     }
 }
 
-/// Relative accuracy of [`closest_approach_within_step`]: when it returns a distance d, no
-/// instant of the step is closer than d·(1 − `SWEEP_TOLERANCE`) (unless its evaluation
-/// budget ran out, which it reports).
+/// Relative accuracy of [`closest_approach_within_step`] on steps that turn each vehicle by
+/// less than a radian: the distance it returns is reached, and the true minimum is at most
+/// this much (relative) below it.
 pub const SWEEP_TOLERANCE: f64 = 1e-12;
 
-/// Evaluations [`closest_approach_within_step`] may spend on one pair. A step much longer
-/// than a turn (u Δt of several radians) has several local minima to settle; a simulation
-/// step (u Δt ≤ 0.01 by default) needs 1–5.
-const SWEEP_BUDGET: usize = 512;
+/// Newton iterations [`closest_approach_within_step`] may take (it converges quadratically
+/// from the chord's closest point; 3–4 suffice on a simulation step).
+const SWEEP_ITERATIONS: usize = 12;
 
-/// Pieces [`closest_approach_within_step`] keeps pending at once (depth-first).
-const SWEEP_DEPTH: usize = 64;
+/// Evenly spaced instants [`closest_approach_within_step`] compares with the chord's closest
+/// point before its Newton search, on curved arcs.
+const SWEEP_STARTS: usize = 8;
 
 /// A closest approach strictly inside a step (see [`closest_approach_within_step`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,10 +47,26 @@ pub struct StepApproach {
     pub distance: f64,
     /// When, s after the start of the step (0 < `offset` < Δt).
     pub offset: f64,
-    /// The search proved its bound: no instant of the step is closer than
-    /// `distance · (1 − SWEEP_TOLERANCE)`. `false` only if the evaluation budget ran out
-    /// first (`distance` is then still a distance the pair reached).
-    pub proven: bool,
+}
+
+/// Relative position, velocity and acceleration of `b` seen from `a` after `tau` seconds on
+/// their arcs (position as [`advance`] computes it).
+fn relative_motion(
+    a: &VehicleState,
+    u_a: f64,
+    b: &VehicleState,
+    u_b: f64,
+    tau: f64,
+) -> (Vec2, Vec2, Vec2) {
+    let position = advance(b, u_b, tau).position - advance(a, u_a, tau).position;
+    let (ea, eb) = (
+        Vec2::from_angle(a.heading + u_a * tau),
+        Vec2::from_angle(b.heading + u_b * tau),
+    );
+    let velocity = eb * b.speed - ea * a.speed;
+    let normal = |e: Vec2| Vec2::new(-e.y, e.x);
+    let acceleration = normal(eb) * (b.speed * u_b) - normal(ea) * (a.speed * u_a);
+    (position, velocity, acceleration)
 }
 
 /// The closest approach of two vehicles over one step, strictly between its ends: `a` and
@@ -60,15 +76,18 @@ pub struct StepApproach {
 ///
 /// Continuous-time collision detection: a pair can pass through each other between two
 /// samples (a head-on pair 10 apart at speed 350 and Δt = 0.01 never samples closer than
-/// 3.5). The search is branch and bound on chords: between two evaluated instants h apart
-/// the relative position leaves its chord by at most `M h² / 8`, M = v_a |u_a| + v_b |u_b|
-/// bounding the relative acceleration (each vehicle's centripetal v |u|); a piece whose
-/// chord minus that bound cannot beat the best distance found (less [`SWEEP_TOLERANCE`]) is
-/// dropped, the others are split at the chord's closest point. Straight flight (M = 0) is
-/// settled by one evaluation.
+/// 3). First a rigorous filter: between the ends the relative position leaves its chord by
+/// at most `M Δt² / 8`, M = v_a |u_a| + v_b |u_b| bounding the relative acceleration (each
+/// vehicle's centripetal v |u|), so a pair whose chord minus that stays above both ends has
+/// no interior approach. Otherwise a root search: Newton's method on d/dτ |r|² = 2 r·ṙ with
+/// the exact derivatives of the arcs (ṙ and r̈ in closed form), started at the chord's closest
+/// point or the closest of 7 evenly spaced instants. Straight flight (M = 0) is exact after
+/// one step. On steps that turn each vehicle by
+/// less than a radian the distance has one interior minimum and the result is accurate to
+/// [`SWEEP_TOLERANCE`]; on longer ones it is the local minimum nearest the chord's.
 ///
 /// # Runtime
-/// O(1): at most 512 evaluations of both arcs; 1–5 for steps short against a turn.
+/// O(1): at most 12 Newton steps, 2–4 on a simulation step.
 pub fn closest_approach_within_step(
     a: &VehicleState,
     u_a: f64,
@@ -79,61 +98,61 @@ pub fn closest_approach_within_step(
     if dt.is_nan() || dt <= 0.0 {
         return None;
     }
-    let relative = |tau: f64| advance(b, u_b, tau).position - advance(a, u_a, tau).position;
     let start = b.position - a.position;
-    let end = relative(dt);
-    let mut upper = start.length().min(end.length());
-    if !upper.is_finite() || upper == 0.0 {
+    let end = advance(b, u_b, dt).position - advance(a, u_a, dt).position;
+    let ends = start.length().min(end.length());
+    if !ends.is_finite() || ends == 0.0 {
         return None;
     }
+    let chord = end - start;
+    let c2 = chord.length_squared();
+    let s = if c2 > 0.0 {
+        (-start.dot(chord) / c2).clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
     let curvature = a.speed * u_a.abs() + b.speed * u_b.abs();
-    let mut best = None;
-    let mut proven = true;
-    let mut evaluations = 0;
-    // Depth-first over pieces (t0, t1, r(t0), r(t1)): the stack holds one piece per level
-    // plus one; a search deeper than it has no proven bound.
-    let mut stack = [(0.0, 0.0, start, start); SWEEP_DEPTH];
-    stack[0] = (0.0, dt, start, end);
-    let mut len = 1;
-    while len > 0 {
-        len -= 1;
-        let (t0, t1, p0, p1) = stack[len];
-        let h = t1 - t0;
-        let chord = p1 - p0;
-        let c2 = chord.length_squared();
-        let s = if c2 > 0.0 {
-            (-p0.dot(chord) / c2).clamp(0.0, 1.0)
-        } else {
-            0.5
-        };
-        let bound = (p0 + chord * s).length() - curvature * h * h / 8.0;
-        if bound >= upper * (1.0 - SWEEP_TOLERANCE) {
-            continue;
+    let bound = (start + chord * s).length() - curvature * dt * dt / 8.0;
+    if bound >= ends * (1.0 - SWEEP_TOLERANCE) {
+        return None;
+    }
+    // Start from the closest of the chord's closest point and a few evenly spaced instants
+    // (long steps on curved arcs can put the minimum far from the chord's), then Newton on
+    // g(τ) = r·ṙ (g' = |ṙ|² + r·r̈), kept inside the step.
+    let distance_at =
+        |tau: f64| (advance(b, u_b, tau).position - advance(a, u_a, tau).position).length();
+    let mut tau = dt * s;
+    if curvature > 0.0 {
+        let mut closest = distance_at(tau);
+        for k in 1..SWEEP_STARTS {
+            let t = dt * k as f64 / SWEEP_STARTS as f64;
+            let d = distance_at(t);
+            if d < closest {
+                (closest, tau) = (d, t);
+            }
         }
-        if evaluations == SWEEP_BUDGET || len + 2 > SWEEP_DEPTH {
-            proven = false;
+    }
+    for _ in 0..SWEEP_ITERATIONS {
+        let (r, v, acc) = relative_motion(a, u_a, b, u_b, tau);
+        let g = r.dot(v);
+        let slope = v.length_squared() + r.dot(acc);
+        if slope.is_nan() || slope <= 0.0 {
+            break; // not convex here: keep the best point so far
+        }
+        let next = (tau - g / slope).clamp(0.0, dt);
+        let done = (next - tau).abs() <= SWEEP_TOLERANCE * dt;
+        tau = next;
+        if done {
             break;
         }
-        // Split at the chord's closest point, kept off the ends so that pieces shrink.
-        let tm = t0 + h * s.clamp(0.125, 0.875);
-        if !(tm > t0 && tm < t1) {
-            continue; // the piece is below the resolution of f64 time
-        }
-        let pm = relative(tm);
-        evaluations += 1;
-        let dm = pm.length();
-        if dm < upper {
-            upper = dm;
-            best = Some((dm, tm));
-        }
-        stack[len] = (t0, tm, p0, pm);
-        stack[len + 1] = (tm, t1, pm, p1);
-        len += 2;
     }
-    best.map(|(distance, offset)| StepApproach {
+    if tau <= 0.0 || tau >= dt {
+        return None;
+    }
+    let distance = distance_at(tau);
+    (distance < ends).then_some(StepApproach {
         distance,
-        offset,
-        proven,
+        offset: tau,
     })
 }
 
@@ -161,7 +180,7 @@ mod tests {
             .with_heading(core::f64::consts::PI)
             .with_speed(350.0);
         let hit = closest_approach_within_step(&a, 0.0, &b, 0.0, 0.01).unwrap();
-        assert!(hit.distance < 1e-9 && hit.proven, "{hit:?}");
+        assert!(hit.distance < 1e-9, "{hit:?}");
         assert!((hit.offset - 0.005).abs() < 1e-9, "{hit:?}");
     }
 
@@ -198,7 +217,6 @@ mod tests {
             match closest_approach_within_step(&a, u_a, &b, u_b, dt) {
                 Some(hit) => {
                     inside += 1;
-                    assert!(hit.proven);
                     assert!(hit.distance <= brute + slack, "{hit:?} vs {brute}");
                     assert!(hit.distance >= brute - miss - slack, "{hit:?} vs {brute}");
                     assert!(hit.offset > 0.0 && hit.offset < dt);

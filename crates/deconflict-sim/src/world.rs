@@ -451,8 +451,10 @@ impl PairScan {
         if j as usize > self.i && self.sweep_dt > 0.0 {
             // Inside the step the pair can matter only if it can get below d_sep or below
             // the closest approach (which is at most this vehicle's nearest distance now).
+            // A pair already inside can only matter for the minimum.
             let reach = (self.speed + n.speed()) * self.sweep_dt;
-            let within = d_sep.max(self.nearest.min(self.prior_min)) + reach;
+            let closest = self.nearest.min(self.prior_min);
+            let within = if inside { closest } else { d_sep.max(closest) } + reach;
             if d_sq < within * within {
                 close.push(ClosePair {
                     i: self.i as u32,
@@ -783,7 +785,11 @@ impl World {
             };
             let curvature = a.speed * u_a.abs() + b.speed * u_b.abs();
             let straight = (r + w * tau).length() - 0.5 * curvature * dt * dt;
-            if straight >= c.d_sep.max(so_far) {
+            // Outside d_sep a pair matters if it can dip inside or below the minimum so far;
+            // inside (a collision already counted) only if it can go below the minimum.
+            let inside = r.length_squared() < c.d_sep * c.d_sep;
+            let limit = if inside { so_far } else { c.d_sep.max(so_far) };
+            if straight >= limit {
                 return None;
             }
             closest_approach_within_step(a, u_a, b, u_b, dt).map(|h| (h.distance, h.offset))
