@@ -9,3 +9,12 @@ rustup component add rustfmt clippy >/dev/null 2>&1 || true
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
+
+# --- API documentation: broken intra-doc links fail (RUSTDOCFLAGS="-D warnings"), and no
+# cross-crate link may come out as literal text (`[deconflict::Controller]`) ---
+bash scripts/doc.sh
+doc_dir="${CARGO_TARGET_DIR:-target}/doc"
+if grep -rlE '\[<code>[^<]*</code>\]' "$doc_dir"/deconflict*/; then
+    echo "error: the files above show an intra-doc link as literal text" >&2
+    exit 1
+fi
