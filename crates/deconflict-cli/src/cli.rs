@@ -137,9 +137,10 @@ pub struct RunArgs {
     #[command(flatten)]
     pub law: LawArgs,
 
-    /// Avoidance policy: deconflict, deconflict-live, orca, cbf, bands or none [default: the
-    /// scenario's; deconflict with a snapshot]. deconflict-live takes the scenario's [live]
-    /// table if it has one, else its recommended options (docs/beyond-the-paper.md)
+    /// Avoidance method, every one `compare` flies: deconflict, deconflict-live,
+    /// deconflict-asym (eq. (42)), orca, orca-margin, cbf, bands or none [default: the
+    /// scenario's; deconflict with a snapshot]. A scenario's [options] table sets the
+    /// method's options, its [live] table deconflict-live's (`deconflict help scenario`)
     #[arg(long, value_name = "NAME")]
     pub policy: Option<String>,
 

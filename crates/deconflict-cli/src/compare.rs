@@ -112,46 +112,8 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
 }
 
 fn print_scenario(campaign: &Campaign, run: usize) -> Result<()> {
-    let runs = campaign.runs();
-    let spec = runs
-        .get(run)
-        .with_context(|| format!("run {run}: the campaign has {} runs", runs.len()))?;
-    let method = &campaign.methods[spec.method];
-    let mut live_table = String::new();
-    let policy = if let deconflict_eval::MethodKind::DeconflictLive(live) = method.kind {
-        live_table = live_toml(&live);
-        "policy = \"deconflict-live\"\n".to_string()
-    } else if deconflict_eval::BUILT_IN_METHODS.contains(&method.name.as_str()) {
-        format!("policy = \"{}\"\n", method.name)
-    } else {
-        format!("# method {:?} is a parameterised variant: `deconflict run` flies its default\npolicy = \"{}\"\n",
-            method.name,
-            match method.kind {
-                deconflict_eval::MethodKind::Orca(_) => "orca",
-                deconflict_eval::MethodKind::Cbf { .. } => "cbf",
-                _ => "deconflict", // eq. (42): add `saturation = "asymmetric"` under [params]
-            })
-    };
-    let text = campaign
-        .scenario_text(spec.family, spec.n, spec.seed)
-        .map_err(sim_err)?;
-    print_out(&format!("{policy}{text}{live_table}"));
+    print_out(&campaign.run_scenario_text(run).map_err(sim_err)?);
     Ok(())
-}
-
-/// The `[live]` table of a scenario file that flies exactly these options.
-fn live_toml(live: &deconflict::Live) -> String {
-    let horizon = live
-        .horizon
-        .map_or_else(|| "\"infinite\"".to_string(), |t| format!("{t:?}"));
-    let mut exit = format!("exit = \"{}\"", live.exit.name());
-    if let Some(bias) = live.exit.bias() {
-        exit.push_str(&format!("\nbias = {bias:?}"));
-    }
-    format!(
-        "[live]\nhorizon = {horizon}\nnear_field = {}\n{exit}\nwidening = {:?}\n",
-        live.near_field, live.widening
-    )
 }
 
 /// Draws the comparison figures ([`comparison_figures`]) into `dir`; returns the files written.

@@ -156,9 +156,16 @@ fn load_scenario(path: &Path, args: &RunArgs) -> Result<Loaded> {
     s.params = law_params(&args.law, s.params)?;
     let was_live = scenario.method == LIVE_LAW;
     if let Some(name) = &args.policy {
-        scenario.method = methods
+        let method = methods
             .get(name, "policy")
             .map_err(|e| anyhow::anyhow!("invalid --policy: {}", one_line(&e.to_string())))?;
+        scenario.set_method(method).map_err(|e| {
+            anyhow::anyhow!(
+                "{}: --policy {name}: {}",
+                path.display(),
+                one_line(&e.to_string())
+            )
+        })?;
     }
     // deconflict-live's recommended options follow u_max and ε: resolve them for the flags'
     // values unless the scenario's [live] table chose others.
@@ -191,7 +198,7 @@ fn load_snapshot(path: &Path, args: &RunArgs) -> Result<Loaded> {
     let method = deconflict_eval::registry()
         .get(args.policy.as_deref().unwrap_or("deconflict"), "policy")
         .map_err(|e| anyhow::anyhow!("invalid --policy: {}", one_line(&e.to_string())))?;
-    let policy = method.policy(&MethodOptions { params, live: None });
+    let policy = method.policy(&MethodOptions::new(params));
     let world = World::with_policy(settings, snapshot_vehicles(&rows, params.d_sep), policy)
         .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), one_line(&e.to_string())))?;
     let name = path

@@ -32,8 +32,8 @@ use serde::Deserialize;
 use deconflict_baselines::{Cbf, HeadingBands, Orca, OrcaWithMargin};
 use deconflict_sim::{
     bearing, AsymmetricDeconflict, Avoidance, Count, Deconflict, DeconflictLive, DesiredPlan,
-    ExitSpec, Generator, GoalPoint, HorizonSpec, LiveSpec, NoAvoidance, NonNegative, Positive,
-    Scenario, Settings, SimError, SplitMix64, VehiclePlan, PAPER_LAW,
+    ExitSpec, Generator, GoalPoint, HorizonSpec, LiveSpec, NoAvoidance, NonNegative, OptionValues,
+    Positive, Scenario, Settings, SimError, SplitMix64, VehiclePlan, PAPER_LAW,
 };
 
 /// The built-in smoke campaign (`campaigns/smoke.toml`): seconds on two cores.
@@ -336,6 +336,70 @@ impl Method {
             MethodKind::Bands => (Box::new(HeadingBands), None),
         }
     }
+}
+
+impl Method {
+    /// What a scenario file needs to fly this method exactly as the campaign does: its
+    /// `policy = "…"` line (a name of [`crate::registry`]), which goes among the top-level
+    /// keys, and its `[options]` or `[live]` table (possibly empty), which goes at the end.
+    fn scenario_policy(&self) -> (String, String) {
+        let options = |keys: &[(&str, f64)]| {
+            let mut t = String::from("[options]\n");
+            for (k, v) in keys {
+                let _ = writeln!(t, "{k} = {v:?}");
+            }
+            t
+        };
+        let (name, table) = match self.kind {
+            MethodKind::None => ("none", String::new()),
+            MethodKind::Deconflict => ("deconflict", String::new()),
+            MethodKind::DeconflictLive(live) => ("deconflict-live", live_toml(&live)),
+            MethodKind::DeconflictAsymmetric { right_fraction } => (
+                "deconflict-asym",
+                options(&[("right_fraction", right_fraction)]),
+            ),
+            MethodKind::Orca(o) => (
+                "orca",
+                options(&[
+                    ("time_horizon", o.time_horizon),
+                    ("heading_gain", o.heading_gain),
+                ]),
+            ),
+            MethodKind::OrcaMargin { orca, margin } => (
+                "orca-margin",
+                options(&[
+                    ("time_horizon", orca.time_horizon),
+                    ("heading_gain", orca.heading_gain),
+                    ("margin", margin),
+                ]),
+            ),
+            MethodKind::Cbf {
+                lookahead,
+                gamma,
+                share,
+            } => (
+                "cbf",
+                options(&[("lookahead", lookahead), ("gamma", gamma), ("share", share)]),
+            ),
+            MethodKind::Bands => ("bands", String::new()),
+        };
+        (format!("policy = \"{name}\"\n"), table)
+    }
+}
+
+/// The `[live]` table of a scenario file that flies exactly these options.
+fn live_toml(live: &Live) -> String {
+    let horizon = live
+        .horizon
+        .map_or_else(|| "\"infinite\"".to_string(), |t| format!("{t:?}"));
+    let mut exit = format!("exit = \"{}\"", live.exit.name());
+    if let Some(bias) = live.exit.bias() {
+        exit.push_str(&format!("\nbias = {bias:?}"));
+    }
+    format!(
+        "[live]\nhorizon = {horizon}\nnear_field = {}\n{exit}\nwidening = {:?}\n",
+        live.near_field, live.widening
+    )
 }
 
 /// Goal seeking as campaigns fly it: capture radius 1, gain 1.
@@ -658,6 +722,7 @@ impl Campaign {
             seed,
             method: PAPER_LAW,
             live: Live::PAPER,
+            options: OptionValues::default(),
             listed,
             generators,
             non_cooperative_fraction: match f.kind {
@@ -787,7 +852,32 @@ impl Campaign {
         Ok((listed, generators))
     }
 
-    /// Scenario-file text (see `scenarios/README.md`) of one (family, n, seed), without a
+    /// The scenario file of run `run` (what `deconflict compare --print-scenario RUN`
+    /// prints): [`Campaign::scenario_text`] with the run's method as `policy = "…"` and its
+    /// `[options]` or `[live]` table, so that `deconflict run` flies exactly the campaign's
+    /// run, every method included (tested: the same metrics).
+    pub fn run_scenario_text(&self, run: usize) -> Result<String, SimError> {
+        let runs = self.runs();
+        let spec = runs.get(run).ok_or_else(|| {
+            SimError::invalid(
+                "run",
+                format!(
+                    "{run}: the campaign has {} runs (0 to {})",
+                    runs.len(),
+                    runs.len().saturating_sub(1)
+                ),
+            )
+        })?;
+        let method = &self.methods[spec.method];
+        let (policy, table) = method.scenario_policy();
+        let text = self.scenario_text(spec.family, spec.n, spec.seed)?;
+        Ok(format!(
+            "# run {run} of campaign {:?}: method {:?}\n{policy}{text}{table}",
+            self.name, method.name
+        ))
+    }
+
+    /// Scenario-file text (see `deconflict help scenario`) of one (family, n, seed), without a
     /// `policy` line: `deconflict run` accepts it once a policy is added, and flies exactly
     /// the scenario of [`Campaign::scenario`] (tested).
     pub fn scenario_text(&self, family: usize, n: usize, seed: u64) -> Result<String, SimError> {

@@ -36,7 +36,10 @@ pub use generators::{DesiredPlan, Generator, GoalPoint, HeadingRule, VehiclePlan
 pub use grid::Grid;
 pub use integrate::advance;
 pub use live_spec::{ExitSpec, HorizonSpec, LiveSpec};
-pub use methods::{Method, MethodOptions, Registry, LIVE_LAW, NO_AVOIDANCE, PAPER_LAW};
+pub use methods::{
+    Method, MethodOption, MethodOptions, OptionRange, OptionValues, Registry, ASYMMETRIC_LAW,
+    LIVE_LAW, NO_AVOIDANCE, PAPER_LAW, RIGHT_FRACTION,
+};
 pub use metrics::{Collisions, Metrics, MinSeparation, PairObservation, VehicleMetrics};
 pub use numbers::{Count, Finite, NonNegative, Positive};
 pub use policy::{

@@ -269,7 +269,7 @@ pub struct AsymmetricDeconflict {
 
 impl Avoidance for AsymmetricDeconflict {
     fn name(&self) -> &'static str {
-        "deconflict-asymmetric"
+        "deconflict-asym"
     }
 
     fn steer(

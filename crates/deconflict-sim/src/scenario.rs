@@ -13,7 +13,7 @@ use serde::Deserialize;
 use crate::error::SimError;
 use crate::generators::{DesiredPlan, Generator, GoalPoint, HeadingRule, VehiclePlan};
 use crate::live_spec::LiveSpec;
-use crate::methods::{Method, MethodOptions, Registry, LIVE_LAW, PAPER_LAW};
+use crate::methods::{Method, MethodOptions, OptionValues, Registry, LIVE_LAW, PAPER_LAW};
 use crate::policy::Avoidance;
 use crate::rng::SplitMix64;
 use crate::world::{Settings, Vehicle, World};
@@ -245,8 +245,9 @@ pub struct ScenarioFile {
     pub seed: Option<u64>,
     /// Sensing range, units (default: everyone senses everyone).
     pub sensing_range: Option<Positive>,
-    /// Avoidance policy: "deconflict" (default), "orca", "cbf", "bands" or "none"
-    /// (see `docs/comparison.md`).
+    /// Avoidance policy, a name of the registry the file is parsed with: "deconflict"
+    /// (default), "deconflict-live", "deconflict-asym", "orca", "orca-margin", "cbf",
+    /// "bands" or "none" with `deconflict_eval::registry()` (see `docs/comparison.md`).
     pub policy: Option<String>,
     /// Fraction of vehicles (chosen by the seed) that are non-cooperative (default 0).
     pub non_cooperative_fraction: Option<NonNegative>,
@@ -254,6 +255,9 @@ pub struct ScenarioFile {
     pub params: Option<ParamsSpec>,
     /// Options of `policy = "deconflict-live"` (see `docs/beyond-the-paper.md`).
     pub live: Option<LiveSpec>,
+    /// Numeric options of the policy (e.g. `margin` of `orca-margin`), checked against the
+    /// keys the method declares ([`Method::options`]).
+    pub options: Option<toml::Table>,
     /// Default desired controller (default: path following with k1 = 1, k2 = 5).
     pub desired: Option<DesiredSpec>,
     /// Explicit vehicles.
@@ -278,6 +282,8 @@ pub struct Scenario {
     pub method: Method,
     /// Options of `deconflict-live`, resolved (the paper's law for other policies).
     pub live: Live,
+    /// The method's numeric options set in `[options]` (checked; the others default).
+    pub options: OptionValues,
     /// The listed vehicles (`[[vehicles]]`), in file order, before the generated ones.
     pub listed: Vec<VehiclePlan>,
     /// The generators (`[[generate]]`), in file order.
@@ -292,7 +298,16 @@ impl Scenario {
         self.method.policy(&MethodOptions {
             params: self.settings.params,
             live: (self.method == LIVE_LAW).then_some(self.live),
+            values: self.options.clone(),
         })
+    }
+
+    /// The scenario flown by `method` instead (`--policy`): its `[options]` must be options
+    /// of `method` too.
+    pub fn set_method(&mut self, method: Method) -> Result<(), SimError> {
+        self.options = method.options(self.options.iter(), "options")?;
+        self.method = method;
+        Ok(())
     }
 
     /// Reads and validates a scenario file; `policy` names are looked up in `methods`.
@@ -363,6 +378,26 @@ impl Scenario {
             }
             (None, _) => Live::PAPER,
         };
+        let options = match &file.options {
+            None => OptionValues::default(),
+            Some(table) => {
+                let mut values = Vec::new();
+                for (key, value) in table {
+                    let v = match value {
+                        toml::Value::Float(v) => *v,
+                        toml::Value::Integer(i) => *i as f64,
+                        other => {
+                            return Err(SimError::invalid(
+                                format!("options.{key}"),
+                                format!("{other} is not a number"),
+                            ))
+                        }
+                    };
+                    values.push((key.as_str(), v));
+                }
+                method.options(values, "options")?
+            }
+        };
         let settings = Settings {
             params,
             dt: file.dt.map_or(0.01, |v| v.0),
@@ -394,6 +429,7 @@ impl Scenario {
             seed: file.seed.unwrap_or(0),
             method,
             live,
+            options,
             listed,
             generators,
             non_cooperative_fraction: file.non_cooperative_fraction.map_or(0.0, |f| f.0),

@@ -48,6 +48,8 @@ fn assert_success(o: &Output) {
     );
 }
 
+mod printed_scenarios;
+
 mod run {
     use super::*;
 

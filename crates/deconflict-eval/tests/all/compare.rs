@@ -506,3 +506,40 @@ fn printed_campaign_scenarios_parse_to_the_built_ones() {
     }
     assert!(checked >= 20, "{checked} scenarios checked");
 }
+
+/// Every method of every committed campaign is a scenario file's policy: the text of
+/// `--print-scenario` builds, through `deconflict_eval::registry()`, the very policy the
+/// campaign flies (same type and parameters), not a default of the same family.
+#[test]
+fn printed_runs_fly_the_campaigns_own_policy() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../campaigns");
+    let registry = deconflict_eval::registry();
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let campaign = Campaign::load(&path).unwrap();
+        let runs = campaign.runs();
+        for (m, method) in campaign.methods.iter().enumerate() {
+            let run = runs.iter().find(|r| r.method == m).unwrap();
+            let text = campaign.run_scenario_text(run.index).unwrap();
+            let parsed = deconflict_sim::Scenario::parse(&text, "unused", &registry)
+                .unwrap_or_else(|e| panic!("{}: {e}\n{text}", path.display()));
+            let built = campaign.scenario(run.family, run.n, run.seed).unwrap();
+            assert_eq!(parsed.listed, built.listed);
+            assert_eq!(parsed.generators, built.generators);
+            assert_eq!(parsed.settings, built.settings);
+            assert_eq!(
+                format!("{:?}", parsed.policy()),
+                format!("{:?}", method.build().0),
+                "{} method {}\n{text}",
+                path.display(),
+                method.name
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 12, "{checked} methods checked");
+}

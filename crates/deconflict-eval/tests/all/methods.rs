@@ -13,14 +13,14 @@ fn shared_lists_give_the_same_command() {
     let mut rng = SplitMix64::new(7);
     let params = Params::default();
     let mut scratch = Scratch::new(params).unwrap();
-    let options = MethodOptions { params, live: None };
+    let options = MethodOptions::new(params);
     let mut policies: Vec<(&str, Box<dyn Avoidance>)> = deconflict_eval::registry()
         .methods()
         .iter()
         .map(|m| (m.name, m.policy(&options)))
         .collect();
     policies.push((
-        "deconflict-asymmetric",
+        "deconflict-asym",
         Box::new(AsymmetricDeconflict {
             right_fraction: 0.5,
         }),
@@ -32,7 +32,11 @@ fn shared_lists_give_the_same_command() {
             margin: 0.2,
         }),
     ));
-    assert_eq!(policies.len(), 8, "six registered methods and two variants");
+    assert_eq!(
+        policies.len(),
+        10,
+        "eight registered methods and two variants"
+    );
     for (name, policy) in &policies {
         for case in 0..200 {
             let own = VehicleState::at(0.0, 0.0).with_heading(rng.range(-3.0, 3.0));
@@ -66,11 +70,13 @@ fn unknown_methods_are_named_errors() {
         "deconflict",
         "deconflict-live",
         "none",
+        "deconflict-asym",
         "orca",
+        "orca-margin",
         "cbf",
         "bands",
     ] {
-        assert!(err.contains(name), "{err}");
+        assert!(err.contains(&format!("{name:?}")), "{err}");
     }
     assert!(err.contains("\"rvo\""), "{err}");
 }
