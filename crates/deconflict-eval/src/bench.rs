@@ -160,7 +160,9 @@ pub fn control_cost(k: usize, cases: usize, rounds: usize) -> ControlCost {
 }
 
 /// The scale scenario: `n` vehicles at ~10 within the 10-unit sensing range, straight flight
-/// with a slight turn, so that the step exercises every stage.
+/// with a slight turn, so that the step exercises every stage. Starts are independent
+/// uniform draws (`min_spacing = 0`, as before the `density` generator had a spacing), so
+/// that the measured step is the same work as in earlier reports.
 pub fn scale_scenario(n: usize, all_to_all: bool) -> Result<Scenario, SimError> {
     let range = if all_to_all {
         String::new()
@@ -170,7 +172,8 @@ pub fn scale_scenario(n: usize, all_to_all: bool) -> Result<Scenario, SimError> 
     Scenario::parse(
         &format!(
             "duration = 1000.0\n{range}seed = 1\n[desired]\nkind = \"constant\"\nrate = 0.05\n\
-             [[generate]]\nkind = \"density\"\ncount = {n}\nneighbours = 10\nrange = 10.0\n"
+             [[generate]]\nkind = \"density\"\ncount = {n}\nneighbours = 10\nrange = 10.0\n\
+             min_spacing = 0.0\n"
         ),
         "scale",
         &deconflict_sim::Registry::laws(),

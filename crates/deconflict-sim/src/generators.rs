@@ -176,7 +176,7 @@ pub enum Generator {
         desired: DesiredPlan,
     },
     /// `count` vehicles on a square at the density that puts `neighbours` within `range` of
-    /// each, random headings: the scale test.
+    /// each, random headings, starts at least `min_spacing` apart: the scale test.
     Density {
         /// Number of vehicles.
         count: usize,
@@ -184,6 +184,8 @@ pub enum Generator {
         neighbours: f64,
         /// The range.
         range: f64,
+        /// Least distance between two starts (0: none, independent uniform draws).
+        min_spacing: f64,
         /// Speed.
         speed: f64,
         /// Desired controller.
@@ -318,15 +320,33 @@ impl Generator {
                 count,
                 neighbours,
                 range,
+                min_spacing,
                 speed,
                 desired,
             } => {
                 // Expected neighbours k within range R: density ρ = k / (π R²); side² = N / ρ.
                 let side = (*count as f64 * PI * range * range / neighbours).sqrt();
+                let center = Vec2::new(side / 2.0, side / 2.0);
+                let mut taken = SpacedGrid::new(*min_spacing);
                 for _ in 0..*count {
-                    let p = Vec2::new(rng.range(0.0, side), rng.range(0.0, side));
+                    let mut misses = 0usize;
+                    let p = loop {
+                        let p = Vec2::new(rng.range(0.0, side), rng.range(0.0, side));
+                        if taken.insert_if_free(p) {
+                            break p;
+                        }
+                        misses += 1;
+                        if misses > 100_000 {
+                            return Err(SimError::invalid(
+                                format!("{field}.min_spacing"),
+                                format!(
+                                    "cannot place {count} vehicles {min_spacing} apart at this density (placed {}); lower min_spacing or neighbours",
+                                    taken.len()
+                                ),
+                            ));
+                        }
+                    };
                     let h = rng.range(0.0, TAU);
-                    let center = Vec2::new(side / 2.0, side / 2.0);
                     place(state(p, h, *speed, field)?, desired, center);
                 }
             }
@@ -416,7 +436,7 @@ fn spaced_points(
     let mut pts: Vec<Vec2> = Vec::with_capacity(n);
     let mut misses = 0usize;
     // O(n²) check: fine for the hundreds of vehicles these generators are for; the
-    // `density` generator (no spacing) serves huge n.
+    // `density` generator (a hash grid, `SpacedGrid`) serves huge n.
     while pts.len() < n {
         let p = sample(rng);
         if spacing == 0.0 || pts.iter().all(|q| (*q - p).length() >= spacing) {
@@ -433,6 +453,55 @@ fn spaced_points(
         }
     }
     Ok(pts)
+}
+
+/// Points at least `spacing` apart, found through a hash grid of cells `spacing` wide (a
+/// point's rivals are in its own and the 8 neighbouring cells): O(1) per point, for the
+/// million-vehicle scale scenarios. A spacing of 0 accepts every point.
+struct SpacedGrid {
+    spacing: f64,
+    cells: std::collections::HashMap<(i64, i64), Vec<Vec2>>,
+    len: usize,
+}
+
+impl SpacedGrid {
+    fn new(spacing: f64) -> Self {
+        SpacedGrid {
+            spacing,
+            cells: std::collections::HashMap::new(),
+            len: 0,
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Keeps `p` and returns true if no kept point is closer than the spacing.
+    fn insert_if_free(&mut self, p: Vec2) -> bool {
+        if self.spacing <= 0.0 {
+            self.len += 1;
+            return true;
+        }
+        // Finite p and spacing > 0: the cell indices are finite (saturating casts).
+        let cell = (
+            (p.x / self.spacing).floor() as i64,
+            (p.y / self.spacing).floor() as i64,
+        );
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                let near = (cell.0.saturating_add(dx), cell.1.saturating_add(dy));
+                if let Some(points) = self.cells.get(&near) {
+                    if points.iter().any(|q| (*q - p).length() < self.spacing) {
+                        return false;
+                    }
+                }
+            }
+        }
+        self.cells.entry(cell).or_default().push(p);
+        self.len += 1;
+        true
+    }
 }
 
 /// `n` states in a ring of radii [r/2, r], inward ± `jitter`, every pair in conflict

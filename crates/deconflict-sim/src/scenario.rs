@@ -164,6 +164,7 @@ pub enum GeneratorSpec {
     },
     /// `count` vehicles at a given density on a square with random headings: the scale test.
     /// Density is set by `neighbours` expected within `range` (default 10 within 10 units).
+    /// Starts are at least `min_spacing` apart (default d_sep: no pair starts in collision).
     Density {
         /// Number of vehicles.
         count: Count,
@@ -171,6 +172,9 @@ pub enum GeneratorSpec {
         neighbours: Option<Positive>,
         /// The range, units.
         range: Option<Positive>,
+        /// Least distance between two starts, units (default d_sep; 0: independent uniform
+        /// draws, pairs may start closer than d_sep).
+        min_spacing: Option<NonNegative>,
         /// Speed (default 1).
         speed: Option<NonNegative>,
         /// Desired controller.
@@ -639,12 +643,14 @@ fn generator(
             count,
             neighbours,
             range,
+            min_spacing,
             speed: v,
             desired,
         } => Generator::Density {
             count: count.0,
             neighbours: neighbours.map_or(10.0, |v| v.0),
             range: range.map_or(10.0, |v| v.0),
+            min_spacing: min_spacing.map_or(d_sep, |v| v.0),
             speed: speed(v),
             desired: plan(desired),
         },

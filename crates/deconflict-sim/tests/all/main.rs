@@ -4,6 +4,7 @@
 mod allocation;
 mod common;
 mod determinism;
+mod generators;
 mod live;
 mod metrics;
 mod paper;
