@@ -276,14 +276,20 @@ fn summary_text(
     };
     let _ = writeln!(
         text,
-        "  collisions     {} ({} pairs, {:.3} pair-seconds inside d_sep)",
-        s.collisions, s.collision_pair_count, s.time_in_collision
+        "  collisions     {} ({}, {:.3} pair-seconds inside d_sep)",
+        s.collisions,
+        counted(s.collision_pair_count, "pair", "pairs"),
+        s.time_in_collision
     );
     let _ = match s.first_conflict_free_time {
+        Some(t) if s.relapses == 0 => writeln!(
+            text,
+            "  conflict-free  from t = {t:.2} s to the end (no relapse)"
+        ),
         Some(t) => writeln!(
             text,
-            "  conflict-free  from t = {t:.2} s; relapses into conflict after that: {}",
-            s.relapses
+            "  conflict-free  not at the end: first at t = {t:.2} s, then back in conflict {}",
+            counted(s.relapses, "time", "times")
         ),
         None => writeln!(text, "  conflict-free  never during the run"),
     };
@@ -299,7 +305,45 @@ fn summary_text(
         "  wrote          {}: trajectory.csv ({rows} rows), metrics.json{figures_note}",
         out.display()
     );
+    if s.collisions > 0 {
+        let _ = writeln!(text, "{}", collision_warning(s));
+    }
     text
+}
+
+/// `n` with the singular or plural noun: "1 pair", "2 pairs".
+fn counted(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+/// The summary's warning line when vehicles came closer than d_sep, with the likeliest
+/// reason the paper's guarantee did not apply.
+fn collision_warning(s: &RunSummary) -> String {
+    let mut line = format!(
+        "warning: {}: vehicles came closer than d_sep = {}",
+        counted(s.collisions, "collision", "collisions"),
+        s.params.d_sep
+    );
+    if let Some(d) = s.min_separation {
+        line.push_str(&format!(" (min separation {d:.4})"));
+    }
+    let reason = if let Some(r) = s.sensing_range {
+        format!(
+            "; with a sensing range (R = {r}) the law's guarantee does not hold: a vehicle \
+             ignores another until it is within R, which can be too late to turn away"
+        )
+    } else if !s.warnings.is_empty() {
+        "; some vehicles started closer than d_sep (see the warning above)".to_string()
+    } else if s.policy != "deconflict" && s.policy != "deconflict-asym" {
+        format!(
+            "; {} does not carry the paper's collision-free guarantee",
+            s.policy
+        )
+    } else {
+        String::new()
+    };
+    line.push_str(&reason);
+    line
 }
 
 #[cfg(test)]
@@ -327,5 +371,44 @@ mod tests {
             text.contains(&format!("({} pairs,", RunSummary::MAX_LISTED + 5)),
             "{text}"
         );
+    }
+
+    /// Issue 15: "1 pairs", a relapsing run that read like a success, collisions without a
+    /// warning.
+    #[test]
+    fn the_summary_says_plainly_what_went_wrong() {
+        let scenario = Scenario::parse(
+            "duration = 0.1\n[[vehicles]]\nx = 0.0\ny = 0.0\nheading = 0.0\n\
+             [[vehicles]]\nx = 1.0\ny = 0.0\nheading = 3.14159\n",
+            "pair",
+            &deconflict_sim::Registry::laws(),
+        )
+        .unwrap();
+        let mut world = scenario.world().unwrap();
+        world.run(|_| Ok(())).unwrap();
+        let mut summary = RunSummary::of(&world, "pair");
+        let text = summary_text(&summary, 1.0, 1, Path::new("out"), 0, "");
+        assert!(text.contains("(1 pair, "), "{text}");
+        let warning = text
+            .lines()
+            .find(|l| l.starts_with("warning: "))
+            .unwrap_or_else(|| panic!("no warning line:\n{text}"));
+        assert!(warning.contains("closer than d_sep = 2"), "{warning}");
+        assert!(warning.contains("started closer than d_sep"), "{warning}");
+        summary.first_conflict_free_time = Some(0.79);
+        summary.relapses = 1929;
+        let text = summary_text(&summary, 1.0, 1, Path::new("out"), 0, "");
+        assert!(
+            text.contains("conflict-free  not at the end: first at t = 0.79 s, then back in conflict 1929 times"),
+            "{text}"
+        );
+        summary.relapses = 0;
+        summary.collisions = 0;
+        let text = summary_text(&summary, 1.0, 1, Path::new("out"), 0, "");
+        assert!(
+            text.contains("from t = 0.79 s to the end (no relapse)"),
+            "{text}"
+        );
+        assert!(!text.contains("warning"), "{text}");
     }
 }
