@@ -366,7 +366,7 @@ fn seeds_stay_conflict_free(seeds: &[SeedRun]) -> Claim {
         source: "Sec. V, Theorem 1",
         claim: "(same claim, for the generator: once conflict-free, always conflict-free)",
         measured: format!(
-            "{} of {} other seeds become conflict-free; {} of those relapse{}",
+            "{} of {} other seeds become conflict-free; {} of those relapse{}; {}",
             resolved.len(),
             seeds.len(),
             relapsing.len(),
@@ -375,6 +375,7 @@ fn seeds_stay_conflict_free(seeds: &[SeedRun]) -> Claim {
             } else {
                 format!(" (seeds {})", relapsing.join(", "))
             },
+            collided_first(seeds),
         ),
         tolerance: format!(
             "0 relapses in every seed that becomes conflict-free (relative speeds below \
@@ -382,6 +383,28 @@ fn seeds_stay_conflict_free(seeds: &[SeedRun]) -> Claim {
         ),
         pass: !resolved.is_empty() && relapsing.is_empty(),
     }
+}
+
+/// How many seeds collide before they are conflict-free (a pass of claim (b) says nothing
+/// about them: Theorem 1 starts at the first conflict-free instant), as the table shows it.
+fn collided_first(seeds: &[SeedRun]) -> String {
+    let before = seeds
+        .iter()
+        .filter(|r| r.collisions > 0 && r.relapses == 0)
+        .count();
+    let never_free = seeds
+        .iter()
+        .filter(|r| r.collisions > 0 && r.first_conflict_free_time.is_none())
+        .count();
+    format!(
+        "{before} of the {} collide before becoming conflict-free{}",
+        seeds.len(),
+        if never_free > 0 {
+            format!(" ({never_free} of them never become conflict-free)")
+        } else {
+            String::new()
+        }
+    )
 }
 
 /// Claim (c), Fig. 6: the largest spread of u across the symmetric run's vehicles, against
@@ -627,6 +650,36 @@ fn escape(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 15: the seed row of claim (b) passed while 31 of its seeds collided before
+    /// becoming conflict-free; the table's own cell now counts them.
+    #[test]
+    fn the_seed_row_counts_collisions_before_conflict_free() {
+        let run = |seed, free, collisions| SeedRun {
+            seed,
+            first_conflict_free_time: free,
+            min_separation: Some(1.0),
+            collisions,
+            closest_start: Some(2.5),
+            in_collision_at_end: free.is_none() && collisions > 0,
+            relapses: 0,
+        };
+        let seeds = [
+            run(1, Some(1.0), 0),
+            run(2, Some(1.5), 2),
+            run(3, None, 1),
+            run(4, Some(0.5), 0),
+        ];
+        let claim = seeds_stay_conflict_free(&seeds);
+        assert!(claim.pass);
+        assert!(
+            claim.measured.ends_with(
+                "; 2 of the 4 collide before becoming conflict-free (1 of them never become conflict-free)"
+            ),
+            "{}",
+            claim.measured
+        );
+    }
     use deconflict_sim::VehicleSeries;
 
     fn rec(t: &[f64], u: &[&[f64]], ud: &[&[f64]]) -> Recording {
