@@ -26,11 +26,13 @@ Examples:
       Measure control cost beside ORCA, step cost up to 10^6 vehicles, memory per vehicle.
 
 Units: lengths in the paper's units, time in s, angles in rad counter-clockwise from +x.
-Run `deconflict help <COMMAND>` for a command's options.";
+Run `deconflict help <COMMAND>` for a command's options, and `deconflict help scenario`,
+`help campaign` or `help snapshot` for a file format.";
 
 /// The `deconflict` command line.
 #[derive(Debug, Parser)]
-#[command(name = "deconflict", version, about = ABOUT, after_help = AFTER_HELP)]
+#[command(name = "deconflict", version, about = ABOUT, after_help = AFTER_HELP,
+          disable_help_subcommand = true)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -55,6 +57,17 @@ pub enum Command {
     /// Monte Carlo comparison: the paper's law, deconflict-live, ORCA, a CBF filter, heading bands, none
     #[command(after_help = COMPARE_AFTER_HELP)]
     Compare(CompareArgs),
+    /// Print a command's help, or a file format: scenario, campaign, snapshot
+    Help(HelpArgs),
+}
+
+/// Arguments of `deconflict help`.
+#[derive(Debug, Args)]
+pub struct HelpArgs {
+    /// A command (run, bands, reproduce, bench, compare) or a file format (scenario,
+    /// campaign, snapshot)
+    #[arg(value_name = "TOPIC")]
+    pub topic: Option<String>,
 }
 
 const BENCH_AFTER_HELP: &str = "\
@@ -78,9 +91,10 @@ pub struct BenchArgs {
 }
 
 const RUN_AFTER_HELP: &str = "\
-Input is either a scenario file (TOML, see scenarios/README.md) or --initial STATES.csv, a
+Input is either a scenario file (TOML, `deconflict help scenario`) or --initial STATES.csv, a
 snapshot with header id,x,y,heading,speed and an optional u_desired column (a constant desired
-turn rate; without it a vehicle follows the straight line along its initial heading, eq. (43)).
+turn rate; without it a vehicle follows the straight line along its initial heading, eq. (43);
+`deconflict help snapshot`).
 
 Writes into DIR:
   trajectory.csv   t,id,x,y,heading,u,u_desired,gamma_plus,gamma_minus,in_conflict
@@ -114,7 +128,7 @@ measured, with the tolerance used and pass/fail.";
 #[derive(Debug, Args)]
 #[command(group(ArgGroup::new("input").required(true).args(["scenario", "initial"])))]
 pub struct RunArgs {
-    /// Scenario file (TOML; see scenarios/README.md)
+    /// Scenario file (TOML; `deconflict help scenario`)
     #[arg(value_name = "SCENARIO.toml")]
     pub scenario: Option<PathBuf>,
 
@@ -284,8 +298,8 @@ mod tests {
 
 /// Details for `deconflict compare --help`.
 pub const COMPARE_AFTER_HELP: &str = "\
-Runs every (method, family, n, seed) of a campaign (TOML; see docs/comparison.md and
-campaigns/*.toml) on all cores and writes into DIR:
+Runs every (method, family, n, seed) of a campaign (TOML; `deconflict help campaign`) on all
+cores and writes into DIR:
   results.csv    one row per finished run, in run order, byte-deterministic
   timings.csv    wall-clock seconds per run and ns per control call (machine-dependent)
   timings.md     median ns per control call by n and method (machine-dependent)

@@ -9,6 +9,7 @@ mod bench;
 mod cli;
 mod compare;
 mod figures;
+mod help;
 mod output;
 mod reproduce;
 mod run;
@@ -41,6 +42,7 @@ fn main() -> ExitCode {
         Command::Reproduce(args) => reproduce::reproduce(args),
         Command::Bench(args) => bench::bench(args),
         Command::Compare(args) => compare::compare(args),
+        Command::Help(args) => help::help(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
