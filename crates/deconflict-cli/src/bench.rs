@@ -1,18 +1,27 @@
 //! `deconflict bench`: runs `deconflict_eval::bench::run_report` and prints it as one table.
 
 use anyhow::{Context, Result};
-use deconflict_eval::bench::{run_report, BenchReport};
+use deconflict_eval::bench::{report_stages, run_report_with, BenchReport};
 
 use crate::cli::BenchArgs;
 use crate::output::OutDir;
 use crate::print_out;
+use crate::progress::Progress;
 
 pub fn bench(args: &BenchArgs) -> Result<()> {
-    eprintln!(
-        "measuring{} (wall clock; build with --release) ...",
-        if args.quick { " (quick)" } else { "" }
-    );
-    let report = run_report(args.quick).map_err(|e| anyhow::anyhow!("{e}"))?;
+    if !crate::progress::is_quiet() {
+        eprintln!(
+            "measuring{} (wall clock; build with --release) ...",
+            if args.quick { " (quick)" } else { "" }
+        );
+    }
+    let progress = Progress::new("measurements", report_stages(args.quick) as u64);
+    let report = run_report_with(args.quick, &mut |what| {
+        progress.message(what.to_string());
+        progress.inc(1);
+    })
+    .map_err(|e| anyhow::anyhow!("{e}"))?;
+    progress.finish();
     print_out(&table(&report));
     if let Some(path) = &args.json {
         let json = serde_json::to_string_pretty(&report).context("cannot encode the report")?;

@@ -37,6 +37,10 @@ pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+
+    /// No progress on stderr (otherwise: a bar on a terminal, else a line every 10 s)
+    #[arg(long, global = true)]
+    pub quiet: bool,
 }
 
 /// The subcommands.

@@ -47,36 +47,26 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
             return print_scenario(&campaign, run);
         }
         let pool = thread_pool(args.threads.threads)?;
-        let bar = indicatif::ProgressBar::new(0);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:40}] {pos}/{len} runs (eta {eta}) {msg}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
+        let bar = crate::progress::Progress::new("runs", 0);
         let progress = |p: Progress<'_>| match p {
-            Progress::Planned { total, done } => {
-                bar.set_length(total as u64);
-                bar.set_position(done as u64);
-            }
+            Progress::Planned { total, done } => bar.set(done as u64, total as u64),
             Progress::Finished {
                 run,
                 method,
                 family,
                 seconds,
             } => {
-                bar.inc(1);
-                bar.set_message(format!(
+                bar.message(format!(
                     "{method} {family} n={} seed={} {seconds:.1}s",
                     run.n, run.seed
                 ));
+                bar.inc(1);
             }
         };
         let outcome = pool
             .install(|| run_campaign(&campaign, &args.out, args.shard, &progress))
             .map_err(sim_err)?;
-        bar.finish_and_clear();
+        bar.finish();
         let note = format!(
             "{} runs{}: {} skipped (already done), {} run now",
             outcome.planned,

@@ -11,6 +11,7 @@ mod compare;
 mod figures;
 mod help;
 mod output;
+mod progress;
 mod reproduce;
 mod run;
 
@@ -36,6 +37,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    progress::set_quiet(cli.quiet);
     let result = match &cli.command {
         Command::Run(args) => run::run(args),
         Command::Bands(args) => bands::bands(args, &mut std::io::stdout().lock()),

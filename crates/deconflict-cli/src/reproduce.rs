@@ -5,13 +5,14 @@ use std::time::Instant;
 
 use anyhow::Result;
 use deconflict_eval::{
-    paper_claims, report_markdown, seed_sweep, sweep_collision_note, Claim, PaperRuns, RunEvidence,
-    SeedRun,
+    paper_claims, report_markdown, seed_sweep_with, sweep_collision_note, Claim, PaperRuns,
+    RunEvidence, SeedRun,
 };
 use deconflict_sim::{world_bands, Recording, Registry, Scenario, SimError, World};
 
 use crate::cli::ReproduceArgs;
 use crate::output::OutDir;
+use crate::progress::Progress;
 use crate::{figures, one_line, print_out, thread_pool};
 
 /// Embedded so that `reproduce` works from any directory.
@@ -96,6 +97,8 @@ fn simulate(pool: &rayon::ThreadPool, paper: &mut Paper, seeds: &[u64]) -> Resul
         w_head,
         ..
     } = paper;
+    // Progress in runs: the three paper runs and the seeds.
+    let progress = Progress::new("runs", 3 + seeds.len() as u64);
     let (rec_sym, rec_rand, bands, sweep) = pool
         .install(|| -> Result<_, SimError> {
             let mut rec_sym = Recording::new(w_sym, 1);
@@ -103,6 +106,7 @@ fn simulate(pool: &rayon::ThreadPool, paper: &mut Paper, seeds: &[u64]) -> Resul
                 rec_sym.observe(w);
                 Ok(())
             })?;
+            progress.inc(1);
             let mut rec_rand = Recording::new(w_rand, 1);
             let mut bands = Vec::new();
             w_rand.run(|w| {
@@ -110,11 +114,14 @@ fn simulate(pool: &rayon::ThreadPool, paper: &mut Paper, seeds: &[u64]) -> Resul
                 bands.push(world_bands(w, CYAN)?.bands);
                 Ok(())
             })?;
+            progress.inc(1);
             w_head.run(|_| Ok(()))?;
-            let sweep = seed_sweep(random, seeds)?;
+            progress.inc(1);
+            let sweep = seed_sweep_with(random, seeds, &|| progress.inc(1))?;
             Ok((rec_sym, rec_rand, bands, sweep))
         })
         .map_err(|e| anyhow::anyhow!("simulation failed: {}", one_line(&e.to_string())))?;
+    progress.finish();
     let seconds = started.elapsed().as_secs_f64();
     let steps = w_sym.total_steps()
         + w_rand.total_steps()
@@ -275,20 +282,25 @@ fn world(s: &Scenario) -> Result<World> {
         .map_err(|e| anyhow::anyhow!("embedded scenario {}: {}", s.name, one_line(&e.to_string())))
 }
 
-/// The command as typed (program name normalised to `deconflict`), and the same through cargo
-/// from a source checkout.
+/// The command as typed (program name normalised to `deconflict`, without `--quiet`, which
+/// changes no output), and the same through cargo from a source checkout.
 fn command_line() -> String {
     let mut words = vec!["deconflict".to_string()];
-    words.extend(std::env::args().skip(1).map(|a| {
-        if !a.is_empty()
-            && a.chars()
-                .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+".contains(c))
-        {
-            a
-        } else {
-            format!("'{}'", a.replace('\'', r"'\''"))
-        }
-    }));
+    words.extend(
+        std::env::args()
+            .skip(1)
+            .filter(|a| a != "--quiet")
+            .map(|a| {
+                if !a.is_empty()
+                    && a.chars()
+                        .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+".contains(c))
+                {
+                    a
+                } else {
+                    format!("'{}'", a.replace('\'', r"'\''"))
+                }
+            }),
+    );
     let args = words[1..].join(" ");
     format!(
         "{}\n# or, from a source checkout:\ncargo run --release -p deconflict-cli -- {args}",

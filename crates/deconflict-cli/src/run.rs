@@ -14,6 +14,7 @@ use deconflict_sim::{
 use crate::cli::{LawArgs, RunArgs};
 use crate::figures;
 use crate::output::OutDir;
+use crate::progress::Progress;
 use crate::{one_line, print_out, thread_pool};
 
 /// Figures are drawn for at most this many vehicles.
@@ -50,15 +51,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
         .with_context(|| format!("{}: cannot write", csv_path.display()))?;
     let mut rec = Recording::new(&world, figures::plot_stride(&world));
 
-    // Progress on stderr (drawn only when stderr is a terminal, at most ~20 times a second).
-    let progress = indicatif::ProgressBar::new(world.total_steps() as u64 + 1);
-    progress.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:40}] {pos}/{len} steps ({per_sec}, eta {eta})",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
+    // Progress on stderr only (crate::progress: a bar, or plain lines when not a terminal).
+    let progress = Progress::new("steps", world.total_steps() as u64 + 1);
     let started = Instant::now();
     pool.install(|| {
         world.run(|w| {
@@ -74,7 +68,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         })
     })
     .map_err(|e| anyhow::anyhow!("{}: {}", source.display(), one_line(&e.to_string())))?;
-    progress.finish_and_clear();
+    progress.finish();
     let elapsed = started.elapsed().as_secs_f64();
 
     let rows = csv.rows();

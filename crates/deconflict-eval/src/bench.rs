@@ -242,10 +242,23 @@ pub fn bytes_per_vehicle(n: usize) -> Result<Option<f64>, SimError> {
 /// The default report: k = 5, 10, 30; n = 10³ … 10⁶ on 1 and 2 threads; memory at 10⁶.
 /// `quick` shrinks everything for a smoke test.
 pub fn run_report(quick: bool) -> Result<BenchReport, SimError> {
+    run_report_with(quick, &mut |_| {})
+}
+
+/// How many measurements [`run_report_with`] reports as done.
+pub fn report_stages(quick: bool) -> usize {
+    // memory, three control costs, two thread counts per size, all-to-all.
+    1 + 3 + 2 * if quick { 2 } else { 4 } + 1
+}
+
+/// [`run_report`], calling `done` with a short description after each of its
+/// [`report_stages`] measurements (for a progress display).
+pub fn run_report_with(quick: bool, done: &mut dyn FnMut(&str)) -> Result<BenchReport, SimError> {
     // Memory first, while the heap is fresh: freed blocks of earlier measurements would be
     // reused and hide part of the world's footprint.
     let memory_n = if quick { 10_000 } else { 1_000_000 };
     let bytes_per_vehicle = bytes_per_vehicle(memory_n)?;
+    done(&format!("memory at n = {memory_n}"));
     // 4096 distinct lists per k: every call meets fresh geometry, as in a simulation. With
     // a few hundred lists replayed many times, the CPU's branch predictor learns the
     // sequence of outcomes and flatters branchy code (the paper's law by about 1.7×, ORCA
@@ -253,7 +266,11 @@ pub fn run_report(quick: bool) -> Result<BenchReport, SimError> {
     let (cases, rounds) = if quick { (256, 2) } else { (4096, 12) };
     let control = [5, 10, 30]
         .iter()
-        .map(|&k| control_cost(k, cases, rounds))
+        .map(|&k| {
+            let cost = control_cost(k, cases, rounds);
+            done(&format!("control cost at k = {k}"));
+            cost
+        })
         .collect();
     let sizes: &[usize] = if quick {
         &[1_000, 10_000]
@@ -271,10 +288,12 @@ pub fn run_report(quick: bool) -> Result<BenchReport, SimError> {
         };
         for threads in [1, 2] {
             step.push(step_cost(n, threads, steps, false)?);
+            done(&format!("step at n = {n}, {threads} threads"));
         }
     }
     let threads = rayon::current_num_threads().max(1);
     let a2a = step_cost(if quick { 500 } else { 2000 }, threads, 3, true)?;
+    done("all-to-all step");
     Ok(BenchReport {
         control,
         step,

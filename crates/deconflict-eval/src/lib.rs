@@ -26,8 +26,8 @@ pub use figure_data::{
 };
 pub use paper::{
     control_release_time, follows_after_sign_change, max_u_spread, paper_claims,
-    quasi_steady_gamma, report_markdown, seed_sweep, sweep_collision_note, Claim, PaperRuns,
-    RunEvidence, SeedRun,
+    quasi_steady_gamma, report_markdown, seed_sweep, seed_sweep_with, sweep_collision_note, Claim,
+    PaperRuns, RunEvidence, SeedRun,
 };
 pub use results::ResultRow;
 pub use runner::{

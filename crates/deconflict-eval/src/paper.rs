@@ -188,6 +188,16 @@ pub struct SeedRun {
 /// # Runtime
 /// One full run per seed, plus O(n²) per seed for the closest starting pair.
 pub fn seed_sweep(scenario: &Scenario, seeds: &[u64]) -> Result<Vec<SeedRun>, SimError> {
+    seed_sweep_with(scenario, seeds, &|| {})
+}
+
+/// [`seed_sweep`], calling `done` after each seed's run (from the worker threads, in no fixed
+/// order; for a progress display).
+pub fn seed_sweep_with(
+    scenario: &Scenario,
+    seeds: &[u64],
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<SeedRun>, SimError> {
     seeds
         .par_iter()
         .map(|&seed| {
@@ -209,6 +219,7 @@ pub fn seed_sweep(scenario: &Scenario, seeds: &[u64]) -> Result<Vec<SeedRun>, Si
                 })
             });
             let m = world.metrics();
+            done();
             Ok(SeedRun {
                 seed,
                 first_conflict_free_time: m.first_conflict_free_time(),

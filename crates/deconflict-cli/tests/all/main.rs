@@ -50,6 +50,7 @@ fn assert_success(o: &Output) {
 
 mod help;
 mod printed_scenarios;
+mod progress;
 
 mod run {
     use super::*;
