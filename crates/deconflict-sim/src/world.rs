@@ -689,7 +689,7 @@ impl World {
     ///
     /// A world with a sensing range and more than 512 vehicles is stored in grid-cell order
     /// of its start positions, so that a vehicle's neighbours sit near it in memory. As
-    /// vehicles fly, that order decays and steps grow slower (measured by `examples/locality`;
+    /// vehicles fly, that order decays and steps grow slower (measured by `examples/profiling/locality.rs`;
     /// docs/performance.md, "Long runs"). With this on, [`World::decide`] re-sorts the vehicles
     /// (with their metrics) by the cells of their current positions whenever the fastest of
     /// them can have crossed a cell (R / (v_max Δt) steps) since the last sort.
