@@ -326,7 +326,8 @@ pub struct CompareArgs {
     #[arg(value_name = "CONFIG.toml")]
     pub config: Option<PathBuf>,
 
-    /// A built-in campaign: `smoke` (under a minute) or `full` (the published comparison)
+    /// A built-in campaign: `smoke` (about 3 s in release on 2 cores) or `full` (the
+    /// published comparison, ~5 min)
     #[arg(long, value_name = "NAME", value_parser = ["smoke", "full"], conflicts_with = "config")]
     pub preset: Option<String>,
 

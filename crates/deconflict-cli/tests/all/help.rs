@@ -64,3 +64,22 @@ fn no_help_text_points_at_the_source_tree_alone() {
         assert!(!text.contains("scenarios/README.md"), "{text}");
     }
 }
+
+/// The smoke preset's time is one measured figure, the same in the README and in
+/// `compare --help` (they said "under a second" and "under a minute").
+#[test]
+fn the_smoke_preset_time_is_stated_once() {
+    let readme =
+        fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md")).unwrap();
+    let help = stdout(&deconflict(&["compare", "--help"]));
+    let figure = |text: &str, after: &str| -> String {
+        let start = text
+            .find(after)
+            .unwrap_or_else(|| panic!("{after:?} not in:\n{text}"));
+        let rest = &text[start + after.len()..];
+        rest[..rest.find(" s").unwrap()].trim().to_string()
+    };
+    let in_help = figure(&help, "`smoke` (about ");
+    let in_readme = figure(&readme, "--preset smoke: about ");
+    assert_eq!(in_help, in_readme);
+}
