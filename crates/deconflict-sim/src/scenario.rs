@@ -3,7 +3,7 @@
 //! A scenario is data: parameters, timing, and vehicles listed one by one (`[[vehicles]]`)
 //! or produced by generators (`[[generate]]`, each with a `kind`). Every number is checked
 //! while parsing, so a NaN, ∞, negative count or misspelt key is reported with the file,
-//! line and field (toml accepts `nan` and `inf`; we do not). See `scenarios/README.md`.
+//! line and field (toml accepts `nan` and `inf`; we do not). See `docs/formats/scenario.md`.
 
 use std::path::Path;
 
