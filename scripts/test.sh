@@ -10,6 +10,15 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
 
+# --- API documentation: broken intra-doc links fail (RUSTDOCFLAGS="-D warnings"), and no
+# cross-crate link may come out as literal text (`[deconflict::Controller]`) ---
+bash scripts/doc.sh
+doc_dir="${CARGO_TARGET_DIR:-target}/doc"
+if grep -rlE '\[<code>[^<]*</code>\]' "$doc_dir"/deconflict*/; then
+    echo "error: the files above show an intra-doc link as literal text" >&2
+    exit 1
+fi
+
 # --- Python package (issue 13): a virtual environment with maturin, numpy, pandas and pytest
 # from PyPI; the package built and installed as a user would (`pip install
 # ./crates/deconflict-py`, here without build isolation since maturin is already in the

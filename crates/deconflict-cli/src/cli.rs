@@ -26,15 +26,21 @@ Examples:
       Measure control cost beside ORCA, step cost up to 10^6 vehicles, memory per vehicle.
 
 Units: lengths in the paper's units, time in s, angles in rad counter-clockwise from +x.
-Run `deconflict help <COMMAND>` for a command's options.";
+Run `deconflict help <COMMAND>` for a command's options, and `deconflict help scenario`,
+`help campaign` or `help snapshot` for a file format.";
 
 /// The `deconflict` command line.
 #[derive(Debug, Parser)]
-#[command(name = "deconflict", version, about = ABOUT, after_help = AFTER_HELP)]
+#[command(name = "deconflict", version, about = ABOUT, after_help = AFTER_HELP,
+          disable_help_subcommand = true)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+
+    /// No progress on stderr (otherwise: a bar on a terminal, else a line every 10 s)
+    #[arg(long, global = true)]
+    pub quiet: bool,
 }
 
 /// The subcommands.
@@ -55,6 +61,17 @@ pub enum Command {
     /// Monte Carlo comparison: the paper's law, deconflict-live, ORCA, a CBF filter, heading bands, none
     #[command(after_help = COMPARE_AFTER_HELP)]
     Compare(CompareArgs),
+    /// Print a command's help, or a file format: scenario, campaign, snapshot
+    Help(HelpArgs),
+}
+
+/// Arguments of `deconflict help`.
+#[derive(Debug, Args)]
+pub struct HelpArgs {
+    /// A command (run, bands, reproduce, bench, compare) or a file format (scenario,
+    /// campaign, snapshot)
+    #[arg(value_name = "TOPIC")]
+    pub topic: Option<String>,
 }
 
 const BENCH_AFTER_HELP: &str = "\
@@ -78,9 +95,10 @@ pub struct BenchArgs {
 }
 
 const RUN_AFTER_HELP: &str = "\
-Input is either a scenario file (TOML, see scenarios/README.md) or --initial STATES.csv, a
+Input is either a scenario file (TOML, `deconflict help scenario`) or --initial STATES.csv, a
 snapshot with header id,x,y,heading,speed and an optional u_desired column (a constant desired
-turn rate; without it a vehicle follows the straight line along its initial heading, eq. (43)).
+turn rate; without it a vehicle follows the straight line along its initial heading, eq. (43);
+`deconflict help snapshot`).
 
 Writes into DIR:
   trajectory.csv   t,id,x,y,heading,u,u_desired,gamma_plus,gamma_minus,in_conflict
@@ -114,7 +132,7 @@ measured, with the tolerance used and pass/fail.";
 #[derive(Debug, Args)]
 #[command(group(ArgGroup::new("input").required(true).args(["scenario", "initial"])))]
 pub struct RunArgs {
-    /// Scenario file (TOML; see scenarios/README.md)
+    /// Scenario file (TOML; `deconflict help scenario`)
     #[arg(value_name = "SCENARIO.toml")]
     pub scenario: Option<PathBuf>,
 
@@ -137,9 +155,10 @@ pub struct RunArgs {
     #[command(flatten)]
     pub law: LawArgs,
 
-    /// Avoidance policy: deconflict, deconflict-live, orca, cbf, bands or none [default: the
-    /// scenario's; deconflict with a snapshot]. deconflict-live takes the scenario's [live]
-    /// table if it has one, else its recommended options (docs/beyond-the-paper.md)
+    /// Avoidance method, every one `compare` flies: deconflict, deconflict-live,
+    /// deconflict-asym (eq. (42)), orca, orca-margin, cbf, bands or none [default: the
+    /// scenario's; deconflict with a snapshot]. A scenario's [options] table sets the
+    /// method's options, its [live] table deconflict-live's (`deconflict help scenario`)
     #[arg(long, value_name = "NAME")]
     pub policy: Option<String>,
 
@@ -283,8 +302,8 @@ mod tests {
 
 /// Details for `deconflict compare --help`.
 pub const COMPARE_AFTER_HELP: &str = "\
-Runs every (method, family, n, seed) of a campaign (TOML; see docs/comparison.md and
-campaigns/*.toml) on all cores and writes into DIR:
+Runs every (method, family, n, seed) of a campaign (TOML; `deconflict help campaign`) on all
+cores and writes into DIR:
   results.csv    one row per finished run, in run order, byte-deterministic
   timings.csv    wall-clock seconds per run and ns per control call (machine-dependent)
   timings.md     median ns per control call by n and method (machine-dependent)
@@ -307,7 +326,8 @@ pub struct CompareArgs {
     #[arg(value_name = "CONFIG.toml")]
     pub config: Option<PathBuf>,
 
-    /// A built-in campaign: `smoke` (under a minute) or `full` (the published comparison)
+    /// A built-in campaign: `smoke` (about 3 s in release on 2 cores) or `full` (the
+    /// published comparison, ~5 min)
     #[arg(long, value_name = "NAME", value_parser = ["smoke", "full"], conflicts_with = "config")]
     pub preset: Option<String>,
 

@@ -47,36 +47,26 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
             return print_scenario(&campaign, run);
         }
         let pool = thread_pool(args.threads.threads)?;
-        let bar = indicatif::ProgressBar::new(0);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:40}] {pos}/{len} runs (eta {eta}) {msg}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> "),
-        );
+        let bar = crate::progress::Progress::new("runs", 0);
         let progress = |p: Progress<'_>| match p {
-            Progress::Planned { total, done } => {
-                bar.set_length(total as u64);
-                bar.set_position(done as u64);
-            }
+            Progress::Planned { total, done } => bar.set(done as u64, total as u64),
             Progress::Finished {
                 run,
                 method,
                 family,
                 seconds,
             } => {
-                bar.inc(1);
-                bar.set_message(format!(
+                bar.message(format!(
                     "{method} {family} n={} seed={} {seconds:.1}s",
                     run.n, run.seed
                 ));
+                bar.inc(1);
             }
         };
         let outcome = pool
             .install(|| run_campaign(&campaign, &args.out, args.shard, &progress))
             .map_err(sim_err)?;
-        bar.finish_and_clear();
+        bar.finish();
         let note = format!(
             "{} runs{}: {} skipped (already done), {} run now",
             outcome.planned,
@@ -112,46 +102,8 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
 }
 
 fn print_scenario(campaign: &Campaign, run: usize) -> Result<()> {
-    let runs = campaign.runs();
-    let spec = runs
-        .get(run)
-        .with_context(|| format!("run {run}: the campaign has {} runs", runs.len()))?;
-    let method = &campaign.methods[spec.method];
-    let mut live_table = String::new();
-    let policy = if let deconflict_eval::MethodKind::DeconflictLive(live) = method.kind {
-        live_table = live_toml(&live);
-        "policy = \"deconflict-live\"\n".to_string()
-    } else if deconflict_eval::BUILT_IN_METHODS.contains(&method.name.as_str()) {
-        format!("policy = \"{}\"\n", method.name)
-    } else {
-        format!("# method {:?} is a parameterised variant: `deconflict run` flies its default\npolicy = \"{}\"\n",
-            method.name,
-            match method.kind {
-                deconflict_eval::MethodKind::Orca(_) => "orca",
-                deconflict_eval::MethodKind::Cbf { .. } => "cbf",
-                _ => "deconflict", // eq. (42): add `saturation = "asymmetric"` under [params]
-            })
-    };
-    let text = campaign
-        .scenario_text(spec.family, spec.n, spec.seed)
-        .map_err(sim_err)?;
-    print_out(&format!("{policy}{text}{live_table}"));
+    print_out(&campaign.run_scenario_text(run).map_err(sim_err)?);
     Ok(())
-}
-
-/// The `[live]` table of a scenario file that flies exactly these options.
-fn live_toml(live: &deconflict::Live) -> String {
-    let horizon = live
-        .horizon
-        .map_or_else(|| "\"infinite\"".to_string(), |t| format!("{t:?}"));
-    let mut exit = format!("exit = \"{}\"", live.exit.name());
-    if let Some(bias) = live.exit.bias() {
-        exit.push_str(&format!("\nbias = {bias:?}"));
-    }
-    format!(
-        "[live]\nhorizon = {horizon}\nnear_field = {}\n{exit}\nwidening = {:?}\n",
-        live.near_field, live.widening
-    )
 }
 
 /// Draws the comparison figures ([`comparison_figures`]) into `dir`; returns the files written.

@@ -9,7 +9,9 @@ mod bench;
 mod cli;
 mod compare;
 mod figures;
+mod help;
 mod output;
+mod progress;
 mod reproduce;
 mod run;
 
@@ -35,12 +37,14 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    progress::set_quiet(cli.quiet);
     let result = match &cli.command {
         Command::Run(args) => run::run(args),
         Command::Bands(args) => bands::bands(args, &mut std::io::stdout().lock()),
         Command::Reproduce(args) => reproduce::reproduce(args),
         Command::Bench(args) => bench::bench(args),
         Command::Compare(args) => compare::compare(args),
+        Command::Help(args) => help::help(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

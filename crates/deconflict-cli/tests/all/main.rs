@@ -48,6 +48,10 @@ fn assert_success(o: &Output) {
     );
 }
 
+mod help;
+mod printed_scenarios;
+mod progress;
+
 mod run {
     use super::*;
 

@@ -5,6 +5,7 @@ mod allocation;
 mod common;
 mod continuous;
 mod determinism;
+mod generators;
 mod live;
 mod metrics;
 mod paper;
