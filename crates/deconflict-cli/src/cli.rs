@@ -90,6 +90,9 @@ Writes into DIR:
   metrics.json     min_separation, collisions, first_conflict_free_time, relapses,
                    per-vehicle metrics, steps, dt, duration, policy, n, ...
   trajectories.svg/.png, controls.svg/.png   (skipped for more than 200 vehicles)
+  replay.html      the run animated in the browser, one self-contained file (no network);
+                   at most 2001 frames and 10^6 vehicle-frames, each a multiple of
+                   --record-every; skipped with --no-replay or above 10^5 vehicles
 
 All input is checked before DIR is created: a bad file gives a one-line `error: ...` naming the
 file, line and field, and exit status 1 (a bad flag: 2). Vehicles starting closer than d_sep
@@ -159,6 +162,10 @@ pub struct RunArgs {
     /// Do not draw trajectories.svg/.png and controls.svg/.png
     #[arg(long)]
     pub no_plots: bool,
+
+    /// Do not write replay.html (the animated replay; it changes no other file)
+    #[arg(long)]
+    pub no_replay: bool,
 }
 
 /// The law's parameters as flags (run and bands).
@@ -326,6 +333,10 @@ pub struct CompareArgs {
     /// Print the scenario file of run RUN (as `deconflict run` reads it) and exit
     #[arg(long, value_name = "RUN")]
     pub print_scenario: Option<usize>,
+
+    /// Fly run RUN alone and write its animated replay to DIR/replay-RUN.html, then exit
+    #[arg(long, value_name = "RUN", conflicts_with = "print_scenario")]
+    pub replay: Option<usize>,
 
     /// Do not draw the figures
     #[arg(long)]

@@ -46,6 +46,9 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
         if let Some(run) = args.print_scenario {
             return print_scenario(&campaign, run);
         }
+        if let Some(run) = args.replay {
+            return crate::replay::campaign_run(&campaign, run, &args.out, args.threads.threads);
+        }
         let pool = thread_pool(args.threads.threads)?;
         let bar = indicatif::ProgressBar::new(0);
         bar.set_style(

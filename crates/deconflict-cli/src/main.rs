@@ -10,6 +10,7 @@ mod cli;
 mod compare;
 mod figures;
 mod output;
+mod replay;
 mod reproduce;
 mod run;
 

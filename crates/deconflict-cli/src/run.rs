@@ -14,6 +14,7 @@ use deconflict_sim::{
 use crate::cli::{LawArgs, RunArgs};
 use crate::figures;
 use crate::output::OutDir;
+use crate::replay;
 use crate::{one_line, print_out, thread_pool};
 
 /// Figures are drawn for at most this many vehicles.
@@ -49,6 +50,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let mut csv = TrajectoryCsv::new(csv_file, args.record_every)
         .with_context(|| format!("{}: cannot write", csv_path.display()))?;
     let mut rec = Recording::new(&world, figures::plot_stride(&world));
+    let mut replay = replay::recorder(&world, args.no_replay, args.record_every);
 
     // Progress on stderr (drawn only when stderr is a terminal, at most ~20 times a second).
     let progress = indicatif::ProgressBar::new(world.total_steps() as u64 + 1);
@@ -69,6 +71,9 @@ pub fn run(args: &RunArgs) -> Result<()> {
             })?;
             if plots {
                 rec.observe(w);
+            }
+            if let Some(r) = replay.as_mut() {
+                r.observe(w);
             }
             Ok(())
         })
@@ -119,6 +124,13 @@ pub fn run(args: &RunArgs) -> Result<()> {
         ));
     }
 
+    figures_note.push_str(&replay::write(
+        &out,
+        &world,
+        replay.as_ref(),
+        &name,
+        args.no_replay,
+    )?);
     print_out(&summary_text(
         &summary,
         elapsed,

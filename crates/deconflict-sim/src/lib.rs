@@ -22,6 +22,7 @@ mod metrics;
 mod numbers;
 mod policy;
 mod record;
+mod replay;
 mod rng;
 mod scenario;
 mod snapshot;
@@ -46,6 +47,7 @@ pub use policy::{
 pub use record::{
     push_f64, LiveRecord, ParamsRecord, Recording, RunSummary, TrajectoryCsv, VehicleSeries,
 };
+pub use replay::{Mode, ReplayRecorder, ReplaySample};
 pub use rng::SplitMix64;
 pub use scenario::{load_file, DesiredSpec, GeneratorSpec, Scenario, ScenarioFile};
 pub use snapshot::{parse_snapshot, read_snapshot, snapshot_vehicles, SnapshotRow};
