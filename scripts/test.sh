@@ -9,3 +9,14 @@ rustup component add rustfmt clippy >/dev/null 2>&1 || true
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
+
+# ---- Browser tests of replay.html (tests/browser/, headless Chromium) --------------------
+# Debian's chromium (never a browser download) and the lockfile's npm packages; the tests
+# themselves take well under a minute. The binary is the debug build `cargo test` made.
+if [ ! -x /usr/bin/chromium ]; then
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+fi
+cargo build -p deconflict-cli
+(cd tests/browser && npm ci --no-audit --no-fund && npm test)
+# ---- end of the browser tests ------------------------------------------------------------

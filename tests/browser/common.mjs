@@ -66,8 +66,14 @@ export async function openReplay(browser, file, viewport = { width: 1280, height
       problems.push(`network request: ${url}`);
     }
   });
+  const failed = new Promise((_, reject) => page.once('pageerror', reject));
   await page.goto(pathToFileURL(file).href);
-  await page.waitForFunction(() => window.replay && window.replay.ready, null, { timeout: 60000 });
+  // Ready, or the first page error (not a minute's timeout).
+  await Promise.race([
+    page.waitForFunction(() => window.replay && window.replay.ready, null, { timeout: 60000 }),
+    failed,
+  ]);
+  failed.catch(() => {});
   page.problems = problems;
   return page;
 }

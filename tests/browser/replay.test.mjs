@@ -228,14 +228,15 @@ describe('the paper\'s random scenario', () => {
   });
 
   test('screenshot for the README', async () => {
-    // t = 1.0 s, the cyan-of-Fig. 9 picture: a vehicle's cones while the others close in.
+    // t = 1.2 s: a vehicle's cones while the others close in (trails behind them).
     const { t, ids } = await page.evaluate(() => window.replay.data);
-    const f = 100;
+    const f = 120;
     await page.evaluate((time) => window.replay.setTime(time), t[f]);
     let id = ids[0];
+    let most = -1;
     for (const v of ids) {
       const b = await page.evaluate(([frame, vid]) => window.replay.bands(frame, vid), [f, v]);
-      if (b.bands.length >= 2) { id = v; break; }
+      if (b.bands.length > most) { id = v; most = b.bands.length; }
     }
     await page.evaluate((v) => window.replay.select(v), id);
     const path = join(out, 'replay.png');

@@ -47,6 +47,7 @@
   D.state = D.control = D.mode = null; // decoded; let the parsed arrays go
   var RADIUS = Float64Array.from(D.radius);
   var SPEED = Float64Array.from(D.speed);
+  var maxRadius = RADIUS.reduce(function (a, b) { return Math.max(a, b); }, 0);
   var slotOf = new Map();
   D.ids.forEach(function (id, k) { slotOf.set(id, k); });
   var t0 = F > 0 ? T[0] : 0;
@@ -68,6 +69,7 @@
   var stats = { draws: 0, drawMs: 0 };
   var fpsProbe = null;
   var errors = [];
+  var layers = { paths: true, trails: true, vehicles: true }; // the benchmark switches them
 
   var canvas = document.getElementById('view');
   var ctx = canvas.getContext('2d');
@@ -321,9 +323,14 @@
     ctx.fillStyle = BACKGROUND;
     ctx.fillRect(0, 0, cssW, cssH);
     var big = N > 500;
-    drawPaths(big);
-    drawTrails(big);
-    drawVehicles(big);
+    var asPixels = big && maxRadius * view.scale * (window.devicePixelRatio || 1) <= PIXEL_DISC_MAX;
+    if (layers.paths) drawPaths(big);
+    if (asPixels) {
+      drawAsPixels();
+    } else {
+      if (layers.trails) drawTrails(big);
+      if (layers.vehicles) drawVehicles(big);
+    }
     overlay = null;
     if (selected >= 0) {
       overlay = conesOf(selected, curX, curY, curH);
@@ -334,7 +341,22 @@
     stats.drawMs += performance.now() - started;
   }
 
+  // Desired paths, goals and waypoints do not move: drawn once per view into a layer.
+  var staticLayer = null;
   function drawPaths(big) {
+    var key = [view.cx, view.cy, view.scale, canvas.width, canvas.height].join();
+    if (!staticLayer || staticLayer.key !== key) {
+      var c = staticLayer ? staticLayer.canvas : document.createElement('canvas');
+      c.width = canvas.width; c.height = canvas.height;
+      var lctx = c.getContext('2d');
+      var dpr = window.devicePixelRatio || 1;
+      lctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+      drawPathsOn(lctx, big);
+      staticLayer = { key: key, canvas: c };
+    }
+    ctx.drawImage(staticLayer.canvas, 0, 0, cssW, cssH);
+  }
+  function drawPathsOn(ctx, big) {
     ctx.save();
     ctx.strokeStyle = 'rgba(120, 120, 120, 0.55)';
     ctx.lineWidth = 1;
@@ -395,6 +417,86 @@
       }
       ctx.stroke();
     }
+  }
+
+  // Large runs seen from afar: discs (and heading markers) rasterised straight into a pixel
+  // buffer, one image drawn per frame — a canvas path of 10^4 arcs costs far more.
+  var PIXEL_DISC_MAX = 10; // device px
+  var pixels = null; // {canvas, ctx, image, words}
+  var MODE_WORDS = MODE_COLORS.map(word);
+  var DARK_WORDS = MODE_DARK.map(word);
+  function word(hex) {
+    var v = parseInt(hex.slice(1), 16);
+    // ImageData is RGBA in memory; little-endian words read ABGR.
+    return ((255 << 24) | ((v & 255) << 16) | (v & 0xff00) | ((v >> 16) & 255)) >>> 0;
+  }
+  // Trail colours by age, opaque (pre-blended with the background).
+  var TRAIL_WORDS = [0, 1, 2, 3, 4, 5].map(function (age) {
+    var a = 0.55 * (1 - age / 6), rgb = TRAIL_RGB.split(',').map(Number), bg = parseInt(BACKGROUND.slice(1), 16);
+    var bgc = [(bg >> 16) & 255, (bg >> 8) & 255, bg & 255];
+    var c = rgb.map(function (v, i) { return Math.round(a * v + (1 - a) * bgc[i]); });
+    return ((255 << 24) | (c[2] << 16) | (c[1] << 8) | c[0]) >>> 0;
+  });
+  function pixelLine(words, w, h, xa, ya, xb, yb, color) {
+    var steps = Math.ceil(Math.max(Math.abs(xb - xa), Math.abs(yb - ya)));
+    if (steps > 4096) return;
+    for (var q = 0; q <= steps; q++) {
+      var u = steps ? q / steps : 0;
+      var px = Math.floor(xa + u * (xb - xa)), py = Math.floor(ya + u * (yb - ya));
+      if (px >= 0 && px < w && py >= 0 && py < h) words[py * w + px] = color;
+    }
+  }
+  function drawAsPixels() {
+    var dpr = window.devicePixelRatio || 1;
+    var w = canvas.width, h = canvas.height;
+    if (!pixels || pixels.canvas.width !== w || pixels.canvas.height !== h) {
+      var c = document.createElement('canvas');
+      c.width = w; c.height = h;
+      var cctx = c.getContext('2d');
+      var image = cctx.createImageData(w, h);
+      pixels = { canvas: c, ctx: cctx, image: image, words: new Uint32Array(image.data.buffer) };
+    }
+    var words = pixels.words;
+    words.fill(0);
+    if (layers.trails) {
+      var back = Math.max(1, Math.round(TRAIL_SECONDS / frameDt / 6));
+      for (var age = 5; age >= 0; age--) {
+        var fa = age === 0 ? -1 : curFrame - (age - 1) * back, fb = curFrame - age * back;
+        if (age > 0 && fa <= 0) continue;
+        if (fb < 0) fb = 0;
+        var ba = fa * N, bb = fb * N, tw = TRAIL_WORDS[age];
+        for (var j = 0; j < N; j++) {
+          var ax = fa < 0 ? curX[j] : X[ba + j], ay = fa < 0 ? curY[j] : Y[ba + j];
+          pixelLine(words, w, h, sx(ax) * dpr, sy(ay) * dpr, sx(X[bb + j]) * dpr, sy(Y[bb + j]) * dpr, tw);
+        }
+      }
+    }
+    for (var k = 0; layers.vehicles && k < N; k++) {
+      var r = RADIUS[k] * view.scale * dpr;
+      var x = sx(curX[k]) * dpr, y = sy(curY[k]) * dpr;
+      if (x + r < 0 || x - r >= w || y + r < 0 || y - r >= h) continue;
+      var color = MODE_WORDS[curMode[k]];
+      var rr = Math.max(r, 1.25);
+      var x0 = Math.max(0, Math.floor(x - rr)), x1 = Math.min(w - 1, Math.ceil(x + rr));
+      var y0 = Math.max(0, Math.floor(y - rr)), y1 = Math.min(h - 1, Math.ceil(y + rr));
+      var r2 = rr * rr;
+      for (var py = y0; py <= y1; py++) {
+        var dy = py + 0.5 - y, row = py * w;
+        for (var px = x0; px <= x1; px++) {
+          var dx = px + 0.5 - x;
+          if (dx * dx + dy * dy <= r2) words[row + px] = color;
+        }
+      }
+      if (r >= 3) {
+        var dark = DARK_WORDS[curMode[k]], c0 = Math.cos(curH[k]), s0 = -Math.sin(curH[k]);
+        for (var q = 0; q <= r; q++) {
+          var hx = Math.floor(x + q * c0), hy = Math.floor(y + q * s0);
+          if (hx >= 0 && hx < w && hy >= 0 && hy < h) words[hy * w + hx] = dark;
+        }
+      }
+    }
+    pixels.ctx.putImageData(pixels.image, 0, 0);
+    ctx.drawImage(pixels.canvas, 0, 0, cssW, cssH);
   }
 
   function drawVehicles(big) {
@@ -804,6 +906,7 @@
         }, seconds * 1000);
       });
     },
+    layers: layers,
     ready: false,
   };
 

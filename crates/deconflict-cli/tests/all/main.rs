@@ -48,6 +48,8 @@ fn assert_success(o: &Output) {
     );
 }
 
+mod replay;
+
 mod run {
     use super::*;
 
