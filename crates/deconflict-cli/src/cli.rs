@@ -335,7 +335,7 @@ pub struct CompareArgs {
     pub print_scenario: Option<usize>,
 
     /// Fly run RUN alone and write its animated replay to DIR/replay-RUN.html, then exit
-    #[arg(long, value_name = "RUN", conflicts_with = "print_scenario")]
+    #[arg(long, value_name = "RUN", conflicts_with_all = ["print_scenario", "merge"])]
     pub replay: Option<usize>,
 
     /// Do not draw the figures

@@ -176,7 +176,7 @@ mod tests {
     use crate::{Registry, Scenario};
 
     #[test]
-    fn a_head_on_pair_goes_through_every_mode_but_constrained_in_order() {
+    fn a_pair_starting_inside_its_separation_is_colliding_and_frames_follow_the_stride() {
         let scenario = Scenario::parse(
             "duration = 6.0\n[[vehicles]]\nx = 0.0\ny = 0.0\nheading = 0.0\n\
              [[vehicles]]\nx = 1.5\ny = 0.0\nheading = 3.14159\n",
