@@ -10,6 +10,21 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
 
+# --- Python package (issue 13): a virtual environment with maturin, numpy, pandas and pytest
+# from PyPI; the package built and installed as a user would (`pip install
+# ./crates/deconflict-py`, here without build isolation since maturin is already in the
+# environment); its tests compare against the release `deconflict` command.
+venv="${DECONFLICT_VENV:-target/py-venv}"
+if [ ! -x "$venv/bin/python" ]; then
+    python3 -m venv "$venv"
+fi
+python="$(cd "$venv" && pwd)/bin/python"
+"$python" -m pip install --quiet --disable-pip-version-check "maturin>=1.5,<2" numpy pandas pytest
+"$python" -m pip install --quiet --disable-pip-version-check --no-build-isolation \
+    ./crates/deconflict-py
+cargo build --release -p deconflict-cli
+(cd crates/deconflict-py && "$python" -m pytest -q tests)
+
 # ---- Browser tests of replay.html (tests/browser/, headless Chromium) --------------------
 # Debian's chromium (never a browser download) and the lockfile's npm packages; the tests
 # themselves take well under a minute. The binary is the debug build `cargo test` made.
