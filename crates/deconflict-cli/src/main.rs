@@ -12,6 +12,7 @@ mod figures;
 mod help;
 mod output;
 mod progress;
+mod replay;
 mod reproduce;
 mod run;
 

@@ -15,6 +15,7 @@ use crate::cli::{LawArgs, RunArgs};
 use crate::figures;
 use crate::output::OutDir;
 use crate::progress::Progress;
+use crate::replay;
 use crate::{one_line, print_out, thread_pool};
 
 /// Figures are drawn for at most this many vehicles.
@@ -50,6 +51,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let mut csv = TrajectoryCsv::new(csv_file, args.record_every)
         .with_context(|| format!("{}: cannot write", csv_path.display()))?;
     let mut rec = Recording::new(&world, figures::plot_stride(&world));
+    let mut replay = replay::recorder(&world, args.no_replay, args.record_every);
 
     // Progress on stderr only (crate::progress: a bar, or plain lines when not a terminal).
     let progress = Progress::new("steps", world.total_steps() as u64 + 1);
@@ -63,6 +65,9 @@ pub fn run(args: &RunArgs) -> Result<()> {
             })?;
             if plots {
                 rec.observe(w);
+            }
+            if let Some(r) = replay.as_mut() {
+                r.observe(w);
             }
             Ok(())
         })
@@ -113,6 +118,13 @@ pub fn run(args: &RunArgs) -> Result<()> {
         ));
     }
 
+    figures_note.push_str(&replay::write(
+        &out,
+        &world,
+        replay.as_ref(),
+        &name,
+        args.no_replay,
+    )?);
     print_out(&summary_text(
         &summary,
         elapsed,

@@ -51,6 +51,7 @@ fn assert_success(o: &Output) {
 mod help;
 mod printed_scenarios;
 mod progress;
+mod replay;
 
 mod run {
     use super::*;
