@@ -79,7 +79,9 @@ fn relative_motion(
 /// 3). First a rigorous filter: between the ends the relative position leaves its chord by
 /// at most `M Δt² / 8`, M = v_a |u_a| + v_b |u_b| bounding the relative acceleration (each
 /// vehicle's centripetal v |u|), so a pair whose chord minus that stays above both ends has
-/// no interior approach. Otherwise a root search: Newton's method on d/dτ |r|² = 2 r·ṙ with
+/// no interior approach, and one whose chord is closest at an end has none closer than the
+/// ends by more than `M Δt² / 8` (2.5·10⁻⁵ units at v = u = 1, Δt = 0.01; `None`). Otherwise
+/// a root search: Newton's method on d/dτ |r|² = 2 r·ṙ with
 /// the exact derivatives of the arcs (ṙ and r̈ in closed form), started at the chord's closest
 /// point or the closest of 7 evenly spaced instants. Straight flight (M = 0) is exact after
 /// one step. On steps that turn each vehicle by
@@ -113,7 +115,9 @@ pub fn closest_approach_within_step(
     };
     let curvature = a.speed * u_a.abs() + b.speed * u_b.abs();
     let bound = (start + chord * s).length() - curvature * dt * dt / 8.0;
-    if bound >= ends * (1.0 - SWEEP_TOLERANCE) {
+    if bound >= ends * (1.0 - SWEEP_TOLERANCE) || s <= 0.0 || s >= 1.0 {
+        // No instant is closer than the ends, or (the chord closest at an end) none is
+        // closer than the ends by more than M Δt² / 8.
         return None;
     }
     // Start from the closest of the chord's closest point and a few evenly spaced instants
@@ -221,8 +225,15 @@ mod tests {
                     assert!(hit.distance >= brute - miss - slack, "{hit:?} vs {brute}");
                     assert!(hit.offset > 0.0 && hit.offset < dt);
                 }
-                // No interior approach: dense sampling finds nothing below the ends either.
-                None => assert!(brute >= ends - slack, "missed: {brute} < ends {ends}"),
+                // No interior approach: dense sampling finds nothing below the ends by more
+                // than the stated accuracy M Δt² / 8.
+                None => {
+                    let stated = curvature * dt * dt / 8.0;
+                    assert!(
+                        brute >= ends - stated - slack,
+                        "missed: {brute} < ends {ends}"
+                    );
+                }
             }
         }
         assert!(inside > 50, "{inside}");

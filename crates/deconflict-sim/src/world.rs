@@ -235,8 +235,9 @@ struct Worker {
 }
 
 /// A sensed pair (i, j > i), inside its separation or not, that the coming step may bring
-/// inside its separation or below the closest approach so far: within `max(d_sep, min(nearest, closest so far)) + (v_i +
-/// v_j) Δt` at the start of the step (no pair moves more than that apart or together in Δt).
+/// inside its separation or below the closest approach so far: within `max(d_sep, closest
+/// so far) + (v_i + v_j) Δt` at the start of the step (no pair moves more than that apart or
+/// together in Δt).
 #[derive(Clone, Copy, Debug)]
 struct ClosePair {
     i: u32,
@@ -388,8 +389,6 @@ struct PairScan {
     velocity: Vec2,
     speed_sq: f64,
     nearest_sq: f64,
-    /// `nearest_sq.sqrt()`, updated with it.
-    nearest: f64,
     /// Own speed, and the coming step (0 at the last instant: nothing is flown).
     speed: f64,
     sweep_dt: f64,
@@ -405,7 +404,6 @@ impl PairScan {
             velocity,
             speed_sq: velocity.length_squared(),
             nearest_sq: f64::INFINITY,
-            nearest: f64::INFINITY,
             speed: own.speed,
             sweep_dt,
             prior_min,
@@ -440,7 +438,6 @@ impl PairScan {
         let d_sq = r.length_squared();
         if d_sq < self.nearest_sq {
             self.nearest_sq = d_sq;
-            self.nearest = d_sq.sqrt();
             step.nearest_index = j;
         }
         let inside = d_sq < d_sep * d_sep;
@@ -451,9 +448,15 @@ impl PairScan {
         if j as usize > self.i && self.sweep_dt > 0.0 {
             // Inside the step the pair can matter only if it can get below d_sep or below
             // the closest approach (which is at most this vehicle's nearest distance now).
-            // A pair already inside can only matter for the minimum.
+            // A pair already inside can only matter for the minimum, which is at most the
+            // closest approach before this instant (or, at the first instant, this vehicle's
+            // nearest distance so far).
             let reach = (self.speed + n.speed()) * self.sweep_dt;
-            let closest = self.nearest.min(self.prior_min);
+            let closest = if self.prior_min < f64::INFINITY {
+                self.prior_min
+            } else {
+                self.nearest_sq.sqrt()
+            };
             let within = if inside { closest } else { d_sep.max(closest) } + reach;
             if d_sq < within * within {
                 close.push(ClosePair {
@@ -759,9 +762,12 @@ impl World {
     /// closest of them (below the sampled minimum) becomes the run's minimum separation, and
     /// pairs that pass inside their separation between two instants count as collisions.
     ///
-    /// A cheap bound skips most pairs first: |r(τ)| ≥ |r₀ + ṙ₀ τ| − M τ²/2 with M the
+    /// Cheap bounds skip most pairs first: |r(τ) − (r₀ + ṙ₀ τ)| ≤ M τ²/2 with M the
     /// relative acceleration bound, so a pair whose straight-line closest approach stays
-    /// above both d_sep and the minimum so far by M Δt²/2 cannot matter. Pairs are swept in
+    /// above both d_sep and the minimum so far by M Δt²/2 cannot matter, and one whose
+    /// straight-line approach is closest at an end of the step is within M Δt² of a sampled
+    /// distance (2·10⁻⁴ units at the paper's values, v = u_max = 1, Δt = 0.01): the stated
+    /// accuracy of the continuous minimum. Pairs are swept in
     /// parallel when there are many; the results are reduced in pair order, so the outcome
     /// does not depend on the thread count.
     fn sweep_close_pairs(&mut self, at: PairObservation) {
@@ -783,6 +789,12 @@ impl World {
             } else {
                 0.0
             };
+            if tau <= 0.0 || tau >= dt {
+                // Flying straight, the pair would be closest at an end of the step; on the
+                // arcs it is then within M Δt² of that end's distance, which the instants
+                // sample (|r(τ) − (r₀ + ṙ₀ τ)| ≤ M τ²/2 at both τ and Δt).
+                return None;
+            }
             let curvature = a.speed * u_a.abs() + b.speed * u_b.abs();
             let straight = (r + w * tau).length() - 0.5 * curvature * dt * dt;
             // Outside d_sep a pair matters if it can dip inside or below the minimum so far;

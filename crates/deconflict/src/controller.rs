@@ -147,11 +147,14 @@ impl Controller {
             // One cheap test for the common case (a NaN or ∞ anywhere makes the sum NaN);
             // the named error only on the slow path.
             let sum = (n.position.x + n.position.y) + (n.heading + n.speed) + n.d_sep;
-            let largest = (n.position.x.abs().max(n.position.y.abs())).max(n.speed.max(n.d_sep));
+            let max = crate::state::MAX_MAGNITUDE;
             let plausible = (sum * 0.0 == 0.0)
                 & (n.speed >= 0.0)
                 & (n.d_sep > 0.0)
-                & (largest <= crate::state::MAX_MAGNITUDE);
+                & (n.position.x.abs() <= max)
+                & (n.position.y.abs() <= max)
+                & (n.speed <= max)
+                & (n.d_sep <= max);
             if !plausible {
                 check_sensed(n).map_err(|e| e.for_neighbour(index))?;
             }
