@@ -89,7 +89,10 @@ Writes into DIR:
                    re-sorted as they fly, each time the fastest can have crossed R)
   metrics.json     min_separation, collisions, first_conflict_free_time, relapses,
                    per-vehicle metrics, steps, dt, duration, policy, n, ...
-  trajectories.svg/.png, controls.svg/.png   (skipped for more than 200 vehicles)
+  trajectories.svg/.png, controls.svg/.png   (skipped for more than 200 vehicles; goals and
+                   waypoints marked; --vehicles selects the control plot's vehicles)
+With --mcap FILE, also FILE: the run as MCAP, JSON messages with Foxglove's schemas, log time
+= simulation time (crates/deconflict-cli/src/mcap_export.rs lists the topics).
 
 All input is checked before DIR is created: a bad file gives a one-line `error: ...` naming the
 file, line and field, and exit status 1 (a bad flag: 2). Vehicles starting closer than d_sep
@@ -159,6 +162,16 @@ pub struct RunArgs {
     /// Do not draw trajectories.svg/.png and controls.svg/.png
     #[arg(long)]
     pub no_plots: bool,
+
+    /// Draw only these vehicles in controls.svg/.png: ids and ranges, e.g. 0,3,5 or 0-9
+    #[arg(long, value_name = "IDS")]
+    pub vehicles: Option<crate::vehicle_select::VehicleSelection>,
+
+    /// Also write the run as MCAP for Foxglove / ROS 2 tools: poses (/tf, /poses), discs and
+    /// headings (/scene), conflicting-heading bands (/bands, /bands/data); every
+    /// --record-every-th instant
+    #[arg(long, value_name = "FILE")]
+    pub mcap: Option<PathBuf>,
 }
 
 /// The law's parameters as flags (run and bands).

@@ -7,7 +7,7 @@ use deconflict_plot::{
     render_bands, render_controls, render_trajectories, BandsFigure, ControlsFigure, Track,
     TrajectoryFigure,
 };
-use deconflict_sim::{DesiredController, Recording, World};
+use deconflict_sim::{Desired, DesiredController, Recording, Vehicle, World};
 
 use crate::output::OutDir;
 
@@ -22,8 +22,22 @@ pub fn plot_stride(world: &World) -> usize {
     world.total_steps().div_ceil(MAX_PLOT_SAMPLES).max(1)
 }
 
+/// The goal and waypoints a vehicle steers for, as far as it could reach them in `duration`
+/// (a goal seeker without a goal aims 10⁶ units ahead: that point is not marked).
+fn waypoints(v: &Vehicle, duration: f64) -> Vec<(f64, f64)> {
+    let Desired::Waypoints(w) = &v.desired else {
+        return Vec::new();
+    };
+    let reach = v.start.speed * duration + w.radius;
+    w.points
+        .iter()
+        .filter(|p| (**p - v.start.position).length() <= reach)
+        .map(|p| (p.x, p.y))
+        .collect()
+}
+
 /// One [`Track`] per vehicle; the desired path is drawn as long as the vehicle could fly in
-/// the run.
+/// the run, and goals and waypoints within its reach are marked.
 pub fn tracks(world: &World, rec: &Recording) -> Vec<Track> {
     let duration = world.settings().duration;
     world
@@ -45,6 +59,8 @@ pub fn tracks(world: &World, rec: &Recording) -> Vec<Track> {
                 } else {
                     None
                 },
+                waypoints: waypoints(v, duration),
+                colour: None,
             }
         })
         .collect()

@@ -9,9 +9,15 @@ mod bench;
 mod cli;
 mod compare;
 mod figures;
+#[cfg(feature = "mcap")]
+mod mcap_export;
+#[cfg(not(feature = "mcap"))]
+#[path = "mcap_disabled.rs"]
+mod mcap_export;
 mod output;
 mod reproduce;
 mod run;
+mod vehicle_select;
 
 use std::io::ErrorKind;
 use std::process::ExitCode;

@@ -13,6 +13,7 @@ use deconflict_sim::{
 
 use crate::cli::{LawArgs, RunArgs};
 use crate::figures;
+use crate::mcap_export::McapExport;
 use crate::output::OutDir;
 use crate::{one_line, print_out, thread_pool};
 
@@ -40,6 +41,15 @@ pub fn run(args: &RunArgs) -> Result<()> {
     }
     let n = world.vehicles().len();
     let plots = !args.no_plots && n <= MAX_PLOTTED_VEHICLES;
+    let ids: Vec<u32> = world.vehicles().iter().map(|v| v.id).collect();
+    let selected = args
+        .vehicles
+        .as_ref()
+        .map(|s| s.indices(&ids))
+        .transpose()?;
+    let mut mcap = (args.mcap.as_deref())
+        .map(|path| McapExport::create(path, args.record_every))
+        .transpose()?;
     // Every output below follows ids, so large ranged worlds may re-sort as they fly.
     world.keep_spatial_order(true);
 
@@ -70,6 +80,9 @@ pub fn run(args: &RunArgs) -> Result<()> {
             if plots {
                 rec.observe(w);
             }
+            if let Some(m) = &mut mcap {
+                m.observe(w)?;
+            }
             Ok(())
         })
     })
@@ -85,6 +98,14 @@ pub fn run(args: &RunArgs) -> Result<()> {
     out.write("metrics.json", summary.to_json().as_bytes())?;
 
     let mut figures_note = String::new();
+    if let Some(m) = mcap {
+        let w = m.finish()?;
+        figures_note.push_str(&format!(
+            "; {} ({} MCAP messages)",
+            w.path.display(),
+            w.messages
+        ));
+    }
     if plots {
         let p = world.settings().params;
         let tracks = figures::tracks(&world, &rec);
@@ -103,11 +124,21 @@ pub fn run(args: &RunArgs) -> Result<()> {
         .context(
             "the trajectories figure (the run's files are written; --no-plots skips figures)",
         )?;
+        let chosen: Vec<_> = match &selected {
+            // Each keeps its colour of the trajectories figure.
+            Some(ix) => (ix.iter())
+                .map(|&i| deconflict_plot::Track {
+                    colour: Some(i),
+                    ..tracks[i].clone()
+                })
+                .collect(),
+            None => tracks,
+        };
         figures::controls(
             &out,
             "controls",
             &format!("{name}: control inputs u and desired u_d"),
-            &tracks,
+            &chosen,
             p.u_max,
         )?;
         figures_note.push_str(", trajectories.svg/.png, controls.svg/.png");

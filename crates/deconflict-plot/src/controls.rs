@@ -20,7 +20,7 @@ pub struct ControlsFigure<'a> {
     /// Title above the chart.
     pub title: &'a str,
     /// Plots `u` (solid) and `u_desired` (dashed) against `t`, one colour per vehicle
-    /// ([`palette`](crate::palette)`(i)` for track `i`). At least one.
+    /// ([`Track::colour`], else [`palette`](crate::palette)`(i)` for track `i`). At least one.
     pub tracks: &'a [Track],
     /// Turn-rate limit (rad/s), `> 0`: the y range is `[-1.1 u_max, 1.1 u_max]`.
     pub u_max: f64,
@@ -34,8 +34,83 @@ pub struct ControlsFigure<'a> {
 /// `[-1.1 u_max, 1.1 u_max]` with thin reference lines at `±u_max`; parts of a curve outside it
 /// (an unsaturated desired control can be large) are cut at the frame, not flattened onto it.
 /// `u_max` must be finite and `> 0`. The x range spans all tracks' times.
+///
+/// Tracks whose controls coincide (the same times, `u` and `u_desired` within
+/// [`COINCIDE_TOLERANCE`] at every sample, as the paper's identical vehicles in Fig. 6) are
+/// drawn over each other; the legend then lists them, e.g. "vehicles 0–5", under
+/// "coinciding lines:" (in the colour of the one that shows). Each track is drawn in its [`Track::colour`], else in
+/// [`palette`](crate::palette)`(i)`.
 pub fn render_controls(fig: &ControlsFigure) -> Result<Rendered, PlotError> {
     to_memory(fig)
+}
+
+/// Two tracks' controls coincide when they have the same sample times and their `u` and
+/// `u_desired` differ by at most this much (rad/s) at every sample: the figure then says so
+/// (their lines are drawn over each other, so only one shows).
+pub const COINCIDE_TOLERANCE: f64 = 1e-6;
+
+/// Groups of at least two tracks (indices, ascending) whose controls coincide within
+/// [`COINCIDE_TOLERANCE`] with the group's first track, in order of their first track.
+///
+/// # Runtime
+/// O(n² s) in the worst case for n tracks of s samples; a pair that differs stops at its
+/// first differing sample.
+pub(crate) fn coinciding(tracks: &[Track]) -> Vec<Vec<usize>> {
+    let same = |a: &Track, b: &Track| {
+        let close = |p: &[f64], q: &[f64]| {
+            p.len() == q.len()
+                && p.iter()
+                    .zip(q)
+                    .all(|(x, y)| (x - y).abs() <= COINCIDE_TOLERANCE)
+        };
+        a.t == b.t && close(&a.u, &b.u) && close(&a.u_desired, &b.u_desired)
+    };
+    let mut grouped = vec![false; tracks.len()];
+    let mut groups = Vec::new();
+    for i in 0..tracks.len() {
+        if grouped[i] {
+            continue;
+        }
+        let mut group = vec![i];
+        for j in i + 1..tracks.len() {
+            if !grouped[j] && same(&tracks[i], &tracks[j]) {
+                grouped[j] = true;
+                group.push(j);
+            }
+        }
+        if group.len() > 1 {
+            groups.push(group);
+        }
+    }
+    groups
+}
+
+/// A group's legend text: `vehicles 0–5` (ids joined into ranges: `vehicles 0–2, 7`) when
+/// every label reads `vehicle N`, else the labels joined by commas.
+pub(crate) fn group_label<'a>(labels: impl Iterator<Item = &'a str> + Clone) -> String {
+    let ids: Option<Vec<u64>> = labels
+        .clone()
+        .map(|l| l.strip_prefix("vehicle ").and_then(|n| n.parse().ok()))
+        .collect();
+    let Some(mut ids) = ids else {
+        return labels.collect::<Vec<_>>().join(", ");
+    };
+    ids.sort_unstable();
+    let mut parts: Vec<String> = Vec::new();
+    let mut k = 0;
+    while k < ids.len() {
+        let start = ids[k];
+        while k + 1 < ids.len() && ids[k + 1] == ids[k] + 1 {
+            k += 1;
+        }
+        parts.push(if ids[k] == start {
+            start.to_string()
+        } else {
+            format!("{start}–{}", ids[k])
+        });
+        k += 1;
+    }
+    format!("vehicles {}", parts.join(", "))
 }
 
 fn validate_fig(fig: &ControlsFigure) -> Result<(), InputError> {
@@ -94,7 +169,7 @@ impl Scene for ControlsFigure<'_> {
                     run,
                     10,
                     6,
-                    colour(i).mix(0.9).stroke_width(2),
+                    colour(track.colour_index(i)).mix(0.9).stroke_width(2),
                 ))?;
             }
         }
@@ -107,9 +182,16 @@ impl Scene for ControlsFigure<'_> {
                 .collect();
             for run in clip_y(&pts, y0, y1) {
                 if run.len() == 1 {
-                    plot.draw(&Circle::new(run[0], 2, colour(i).filled()))?;
+                    plot.draw(&Circle::new(
+                        run[0],
+                        2,
+                        colour(track.colour_index(i)).filled(),
+                    ))?;
                 } else {
-                    plot.draw(&PathElement::new(run, colour(i).stroke_width(2)))?;
+                    plot.draw(&PathElement::new(
+                        run,
+                        colour(track.colour_index(i)).stroke_width(2),
+                    ))?;
                 }
             }
         }
@@ -118,14 +200,32 @@ impl Scene for ControlsFigure<'_> {
             .tracks
             .iter()
             .enumerate()
-            .map(|(i, t)| Entry::new(Key::Line(colour(i)), t.label.clone()))
+            .map(|(i, t)| Entry::new(Key::Line(colour(t.colour_index(i))), t.label.clone()))
             .collect();
         let keys = vec![
             Entry::new(Key::Line(INK), "u (flown)"),
             Entry::new(Key::Dashed(INK), "u_d (desired)"),
             Entry::new(Key::Dashed(REFERENCE), "±u_max"),
         ];
+        let mut groups = vec![vehicles, keys];
+        let coinciding = coinciding(self.tracks);
+        if !coinciding.is_empty() {
+            // The line drawn last (the group's last track) is the one that shows.
+            let mut note = vec![Entry::new(Key::Blank, "coinciding lines:")];
+            note.extend(coinciding.iter().map(|g| {
+                let last = g[g.len() - 1];
+                Entry::new(
+                    Key::Line(colour(self.tracks[last].colour_index(last))),
+                    group_label(g.iter().map(|&k| self.tracks[k].label.as_str())),
+                )
+            }));
+            note.push(Entry::new(
+                Key::Blank,
+                format!("within {COINCIDE_TOLERANCE:e} rad/s"),
+            ));
+            groups.push(note);
+        }
         let top = plot.get_base_pixel().1 - legend_area.get_base_pixel().1;
-        legend::draw(&legend_area, top, &[vehicles, keys])
+        legend::draw(&legend_area, top, &groups)
     }
 }

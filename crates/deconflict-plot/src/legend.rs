@@ -6,7 +6,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::scene::AreaResult;
-use crate::style::{triangle, FONT, LEGEND_SIZE};
+use crate::style::{diamond, triangle, FONT, LEGEND_SIZE};
 
 /// What is drawn in front of a legend entry's text.
 #[derive(Debug, Clone, Copy)]
@@ -19,6 +19,8 @@ pub(crate) enum Key {
     Dotted(RGBColor),
     /// The start marker.
     Triangle(RGBColor),
+    /// A goal (filled: `true`) or waypoint (hollow) diamond.
+    Diamond(RGBColor, bool),
     /// A vehicle-size circle.
     Ring(RGBColor),
     /// A filled box (shaded regions).
@@ -129,6 +131,17 @@ fn key<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, key: Key, y: i32) -> A
             let mut outline = pts.clone();
             outline.push(pts[0]);
             area.draw(&PathElement::new(outline, BLACK.stroke_width(1)))
+        }
+        Key::Diamond(c, filled) => {
+            let pts: Vec<_> = diamond(7)
+                .into_iter()
+                .map(|(dx, dy)| (mid + dx, y + dy))
+                .collect();
+            let fill = if filled { c } else { WHITE };
+            area.draw(&Polygon::new(pts.clone(), fill.filled()))?;
+            let mut outline = pts.clone();
+            outline.push(pts[0]);
+            area.draw(&PathElement::new(outline, c.stroke_width(2)))
         }
         Key::Ring(c) => area.draw(&Circle::new((mid, y), 9, c.stroke_width(2))),
         Key::Swatch(c) => area.draw(&Rectangle::new(

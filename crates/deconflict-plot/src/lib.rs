@@ -12,13 +12,14 @@
 //! and, for comparisons, [`render_panels`]: a grid of line charts sharing one legend.
 //!
 //! Each `render_*` takes a figure description and returns the figure in memory as a
-//! [`Rendered`]: an SVG document and a PNG file (1000 x 800 pixels; the SVG has the same
-//! layout). The crate does no file I/O; the caller writes the two byte strings where it likes
+//! [`Rendered`]: an SVG document and a PNG file (1000 x 800 pixels), the PNG being that SVG
+//! rasterised with anti-aliasing (`resvg`), so the two show the same picture. The crate does no file I/O; the caller writes the two byte strings where it likes
 //! (e.g. `stem.svg` and `stem.png`). Input is validated first, so bad data gives a
 //! [`PlotError::InvalidInput`] naming the field and never a panic or a half-drawn figure.
 //!
-//! Text is drawn with DejaVu Sans, embedded in the crate (no system fonts are needed); the SVG
-//! names the generic `sans-serif` family, so a viewer uses its own sans-serif font.
+//! Text is drawn with DejaVu Sans, embedded in the crate (no system fonts are read, in the PNG
+//! either); the SVG names the generic `sans-serif` family, so a viewer uses its own sans-serif
+//! font.
 //!
 //! ```
 //! use deconflict_plot::{render_controls, ControlsFigure, Track};
@@ -53,7 +54,7 @@ mod trajectories;
 mod validate;
 
 pub use bands::{render_bands, BandsFigure};
-pub use controls::{render_controls, ControlsFigure};
+pub use controls::{render_controls, ControlsFigure, COINCIDE_TOLERANCE};
 pub use error::PlotError;
 pub use panels::{render_panels, Panel, PanelsFigure, Series, SeriesPoint, SeriesStyle};
 pub use render::Rendered;

@@ -1,10 +1,16 @@
-//! From a figure to bytes: the embedded font, rendering to SVG text and to an RGB buffer, and
-//! PNG encoding. Nothing here touches the file system.
+//! From a figure to bytes: the embedded font, rendering to SVG text, rasterising that SVG to an
+//! RGB buffer, and PNG encoding. Nothing here touches the file system.
+//!
+//! The PNG is the SVG rasterised by `resvg` (anti-aliased, with the SVG's own geometry), so the
+//! two files show the same picture; plotters draws the SVG only.
 
 use std::sync::OnceLock;
 
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
+
+use resvg::tiny_skia;
+use resvg::usvg::{self, fontdb, FontdbResolver};
 
 use crate::error::PlotError;
 use crate::scene::Scene;
@@ -18,6 +24,54 @@ static DEJAVU_SANS: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 fn ensure_font() -> bool {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     *REGISTERED.get_or_init(|| register_font(FONT, FontStyle::Normal, DEJAVU_SANS).is_ok())
+}
+
+/// A font database holding only the embedded DejaVu Sans, which is also what the generic
+/// `sans-serif` (the family the SVGs name) and `serif` (usvg's fallback) resolve to: no system
+/// fonts are read. Built once per process.
+fn font_resolver() -> &'static FontdbResolver {
+    static RESOLVER: OnceLock<FontdbResolver> = OnceLock::new();
+    RESOLVER.get_or_init(|| {
+        FontdbResolver::new(|| {
+            let mut db = fontdb::Database::new();
+            db.load_font_data(DEJAVU_SANS.to_vec());
+            db.set_sans_serif_family("DejaVu Sans");
+            db.set_serif_family("DejaVu Sans");
+            db
+        })
+    })
+}
+
+/// Rasterises a `WIDTH` x `HEIGHT` SVG document on white, anti-aliased, to 8-bit RGB.
+fn rasterise(svg: &str) -> Result<Vec<u8>, PlotError> {
+    let err = |message: String| PlotError::Draw {
+        format: "PNG",
+        message,
+    };
+    let options = usvg::Options {
+        font_family: "DejaVu Sans".to_owned(),
+        ..usvg::Options::default()
+    };
+    let resolvers = usvg::Resolvers {
+        font: font_resolver(),
+        ..usvg::Resolvers::default()
+    };
+    let tree = usvg::Tree::from_str(svg, &options, &resolvers)
+        .map_err(|e| err(format!("the SVG could not be parsed: {e}")))?;
+    let mut pixmap = tiny_skia::Pixmap::new(WIDTH, HEIGHT)
+        .ok_or_else(|| err(format!("no {WIDTH} x {HEIGHT} pixel buffer")))?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::identity(),
+        &mut pixmap.as_mut(),
+    );
+    // Opaque (white underneath everything), so premultiplied RGBA is plain RGBA: drop alpha.
+    Ok(pixmap
+        .data()
+        .chunks_exact(4)
+        .flat_map(|px| [px[0], px[1], px[2]])
+        .collect())
 }
 
 /// A figure rendered in memory, as returned by the `render_*` functions (e.g.
@@ -59,12 +113,7 @@ pub(crate) fn to_memory(scene: &impl Scene) -> Result<Rendered, PlotError> {
         root.present().map_err(draw_err("SVG"))?;
     }
 
-    let mut rgb = vec![0_u8; WIDTH as usize * HEIGHT as usize * 3];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, (WIDTH, HEIGHT)).into_drawing_area();
-        scene.draw(&root).map_err(draw_err("PNG"))?;
-        root.present().map_err(draw_err("PNG"))?;
-    }
+    let rgb = rasterise(&svg)?;
     let png = encode_png(&rgb, WIDTH, HEIGHT).map_err(|e| PlotError::Encode {
         message: e.to_string(),
     })?;

@@ -131,3 +131,9 @@ pub(crate) fn triangle(heading: f64, size: f64) -> Vec<(i32, i32)> {
         pt(-0.6 * size, -0.5 * size),
     ]
 }
+
+/// A diamond (a square on its corner) of half-diagonal `size` pixels, as pixel offsets from
+/// its centre, clockwise from the top.
+pub(crate) fn diamond(size: i32) -> Vec<(i32, i32)> {
+    vec![(0, -size), (size, 0), (0, size), (-size, 0)]
+}

@@ -24,4 +24,18 @@ pub struct Track {
     /// The desired straight path as a segment `[from, to]` (units), drawn dotted; `None` draws
     /// nothing.
     pub desired_path: Option<[(f64, f64); 2]>,
+    /// Goal and waypoints the vehicle steers for, in order (units): marked on trajectory
+    /// figures, the last one (the goal) filled, the others hollow. Empty draws nothing.
+    pub waypoints: Vec<(f64, f64)>,
+    /// Palette index of the track's colour ([`palette`](crate::palette)); `None` uses the
+    /// track's position in the figure's list. Set it when drawing a selection of vehicles, so
+    /// that each keeps the colour it has in the figures of all of them.
+    pub colour: Option<usize>,
+}
+
+impl Track {
+    /// The palette index this track is drawn in when it is track `i` of a figure.
+    pub(crate) fn colour_index(&self, i: usize) -> usize {
+        self.colour.unwrap_or(i)
+    }
 }

@@ -10,7 +10,7 @@ use crate::geom::{circle, equal_aspect, interp, marker_times, Bbox};
 use crate::legend::{self, Entry, Key};
 use crate::render::{to_memory, Rendered};
 use crate::scene::{AreaResult, Scene};
-use crate::style::{chart_builder, colour, lighten, mesh, page, triangle, INK};
+use crate::style::{chart_builder, colour, diamond, lighten, mesh, page, triangle, INK};
 use crate::track::Track;
 use crate::validate;
 
@@ -31,17 +31,22 @@ pub struct TrajectoryFigure<'a> {
 
 /// Most vehicle circles drawn along one track; a smaller `circle_every` is an input error.
 const MAX_CIRCLES_PER_TRACK: f64 = 10_000.0;
+/// Half-diagonal of a goal or waypoint marker, pixels.
+const WAYPOINT_SIZE: i32 = 7;
 /// Segments of the polygon that draws one circle.
 const CIRCLE_SEGMENTS: usize = 72;
 
 /// Renders the vehicles' paths in the plane (the paper's Fig. 5 and Fig. 7) as SVG and PNG.
 ///
 /// Reads each track's `t`, `x`, `y`, `heading` (which must have equal lengths, at least one
-/// sample, all finite, `t` non-decreasing) and `desired_path`; `u` and `u_desired` are ignored.
+/// sample, all finite, `t` non-decreasing), `desired_path`, `waypoints` and `colour`; `u` and
+/// `u_desired` are ignored.
 /// Each track is a solid line in [`palette`](crate::palette)`(i)`, its desired path dotted in the
 /// same colour, a triangle at the start points along the initial heading, and circles of radius
 /// `circle_radius` show the vehicle at `t[0]`, every `circle_every` seconds after, and at the
-/// last sample. Both axes have the same units per pixel, so circles stay round.
+/// last sample. Goals and waypoints (`waypoints`) are diamonds in the track's colour, the last
+/// (the goal) filled, and lie inside the axes. Both axes have the same units per pixel, so
+/// circles stay round.
 ///
 /// `circle_radius` must be finite and `>= 0` (0 draws no circles); `circle_every` must be `> 0`
 /// and may be `f64::INFINITY` (circles at start and end only), and may not ask for more than
@@ -67,7 +72,8 @@ fn validate_fig(fig: &TrajectoryFigure) -> Result<(), InputError> {
     let (mut lo, mut hi) = ((f64::MAX, f64::MAX), (f64::MIN, f64::MIN));
     for track in fig.tracks {
         let points = track.x.iter().zip(&track.y).map(|(&x, &y)| (x, y));
-        for (x, y) in points.chain(track.desired_path.iter().flatten().copied()) {
+        let marks = track.desired_path.iter().flatten().chain(&track.waypoints);
+        for (x, y) in points.chain(marks.copied()) {
             (lo, hi) = ((lo.0.min(x), lo.1.min(y)), (hi.0.max(x), hi.1.max(y)));
         }
     }
@@ -120,7 +126,7 @@ impl Scene for TrajectoryFigure<'_> {
             for (&x, &y) in track.x.iter().zip(&track.y) {
                 bbox.add(x, y);
             }
-            for p in track.desired_path.iter().flatten() {
+            for p in track.desired_path.iter().flatten().chain(&track.waypoints) {
                 bbox.add(p.0, p.1);
             }
         }
@@ -132,7 +138,7 @@ impl Scene for TrajectoryFigure<'_> {
         // Bottom to top: desired paths, vehicle circles, paths, start markers.
         for (i, track) in self.tracks.iter().enumerate() {
             if let Some([a, b]) = track.desired_path {
-                let c = colour(i);
+                let c = colour(track.colour_index(i));
                 plot.draw(&DottedPathElement::new(vec![a, b], 0, 8, move |p| {
                     Circle::new(p, 2, c.mix(0.85).filled())
                 }))?;
@@ -148,7 +154,7 @@ impl Scene for TrajectoryFigure<'_> {
                     );
                     plot.draw(&PathElement::new(
                         circle(cx, cy, self.circle_radius, CIRCLE_SEGMENTS),
-                        lighten(colour(i), 0.45).stroke_width(2),
+                        lighten(colour(track.colour_index(i)), 0.45).stroke_width(2),
                     ))?;
                 }
             }
@@ -161,7 +167,27 @@ impl Scene for TrajectoryFigure<'_> {
                 .zip(track.y.iter().copied())
                 .collect();
             if pts.len() > 1 {
-                plot.draw(&PathElement::new(pts, colour(i).stroke_width(3)))?;
+                plot.draw(&PathElement::new(
+                    pts,
+                    colour(track.colour_index(i)).stroke_width(3),
+                ))?;
+            }
+        }
+        for (i, track) in self.tracks.iter().enumerate() {
+            let c = colour(track.colour_index(i));
+            let last = track.waypoints.len().saturating_sub(1);
+            for (k, &p) in track.waypoints.iter().enumerate() {
+                let outline = diamond(WAYPOINT_SIZE);
+                let mut ring = outline.clone();
+                ring.push(outline[0]);
+                let body = if k == last {
+                    Polygon::new(outline, c.filled())
+                } else {
+                    Polygon::new(outline, WHITE.filled())
+                };
+                plot.draw(
+                    &(EmptyElement::at(p) + body + PathElement::new(ring, c.stroke_width(2))),
+                )?;
             }
         }
         for (i, track) in self.tracks.iter().enumerate() {
@@ -170,7 +196,7 @@ impl Scene for TrajectoryFigure<'_> {
             outline.push(tri[0]);
             plot.draw(
                 &(EmptyElement::at((track.x[0], track.y[0]))
-                    + Polygon::new(tri, colour(i).filled())
+                    + Polygon::new(tri, colour(track.colour_index(i)).filled())
                     + PathElement::new(outline, BLACK.stroke_width(1))),
             )?;
         }
@@ -179,13 +205,19 @@ impl Scene for TrajectoryFigure<'_> {
             .tracks
             .iter()
             .enumerate()
-            .map(|(i, t)| Entry::new(Key::Line(colour(i)), t.label.clone()))
+            .map(|(i, t)| Entry::new(Key::Line(colour(t.colour_index(i))), t.label.clone()))
             .collect();
         let mut keys = Vec::new();
         if self.tracks.iter().any(|t| t.desired_path.is_some()) {
             keys.push(Entry::new(Key::Dotted(INK), "desired path"));
         }
         keys.push(Entry::new(Key::Triangle(INK), "start, heading"));
+        if self.tracks.iter().any(|t| !t.waypoints.is_empty()) {
+            keys.push(Entry::new(Key::Diamond(INK, true), "goal"));
+            if self.tracks.iter().any(|t| t.waypoints.len() > 1) {
+                keys.push(Entry::new(Key::Diamond(INK, false), "waypoint"));
+            }
+        }
         if self.circle_radius > 0.0 {
             keys.push(Entry::new(
                 Key::Ring(lighten(INK, 0.45)),

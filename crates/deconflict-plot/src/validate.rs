@@ -70,7 +70,8 @@ pub(crate) fn track_ctx(track: &Track) -> String {
     format!(" (track {:?})", track.label)
 }
 
-/// The fields a trajectory figure reads: `t`, `x`, `y`, `heading`, `desired_path`.
+/// The fields a trajectory figure reads: `t`, `x`, `y`, `heading`, `desired_path`,
+/// `waypoints`.
 pub(crate) fn trajectory_track(i: usize, track: &Track) -> Result<(), InputError> {
     let ctx = track_ctx(track);
     let n = track.t.len();
@@ -86,6 +87,14 @@ pub(crate) fn trajectory_track(i: usize, track: &Track) -> Result<(), InputError
                     format!("is ({}, {}) (must be finite){ctx}", p.0, p.1),
                 ));
             }
+        }
+    }
+    for (k, p) in track.waypoints.iter().enumerate() {
+        if !(p.0.is_finite() && p.1.is_finite()) {
+            return Err(InputError::new(
+                format!("tracks[{i}].waypoints[{k}]"),
+                format!("is ({}, {}) (must be finite){ctx}", p.0, p.1),
+            ));
         }
     }
     Ok(())

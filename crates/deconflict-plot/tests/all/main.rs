@@ -70,6 +70,8 @@ fn parked() -> Track {
         u: vec![0.0],
         u_desired: vec![0.0],
         desired_path: None,
+        waypoints: Vec::new(),
+        colour: None,
     }
 }
 
@@ -989,7 +991,8 @@ mod controls {
             near(d.0, mid.0, 2.0) && near(d.1, mid.1, 2.0),
             "{d:?} vs {mid:?}"
         );
-        assert!(Image::new(&r).count(palette(0), plot) >= 9);
+        // Anti-aliased, a radius-2 dot centred on a pixel corner covers 4 pixels fully.
+        assert!(Image::new(&r).count(palette(0), plot) >= 4);
     }
 }
 
@@ -1744,5 +1747,258 @@ mod validation {
             bands: &bands,
         };
         assert_eq!(input_field(render_bands(&fig).unwrap_err()), "bands[3][0]");
+    }
+}
+
+/// Issue 14: the PNG is the SVG rasterised (anti-aliased, text included), strokes stay in the
+/// plot, goals and waypoints are marked, and coinciding control lines are named.
+mod crisp {
+    use super::*;
+
+    /// Bang-bang controls: u switches between ±u_max every sample (vertical strokes), u_d far
+    /// outside the y range, as a dense run under limited sensing gives.
+    fn switching(n: usize) -> Vec<Track> {
+        (0..n)
+            .map(|i| {
+                let t: Vec<f64> = (0..2000).map(|k| k as f64 * 0.01).collect();
+                let u = (0..t.len())
+                    .map(|k| if (k + i) % 2 == 0 { 1.0 } else { -1.0 })
+                    .collect();
+                let u_desired = (0..t.len())
+                    .map(|k| if (k / 7 + i) % 2 == 0 { 30.0 } else { -30.0 })
+                    .collect();
+                Track {
+                    label: format!("vehicle {i}"),
+                    t,
+                    u,
+                    u_desired,
+                    ..Track::default()
+                }
+            })
+            .collect()
+    }
+
+    /// A pixel clearly of some colour (not white, black or a grey).
+    fn coloured(p: (u8, u8, u8)) -> bool {
+        let (hi, lo) = (p.0.max(p.1).max(p.2), p.0.min(p.1).min(p.2));
+        hi - lo > 40
+    }
+
+    #[test]
+    fn steep_control_strokes_stay_inside_the_plot_area() {
+        let tracks = switching(4);
+        let r = render_controls(&ControlsFigure {
+            title: "switching",
+            tracks: &tracks,
+            u_max: 1.0,
+        })
+        .unwrap();
+        let plot = Svg::new(&r).plot();
+        let img = Image::new(&r);
+        let outside: Vec<_> = img
+            .within(Rect {
+                x0: 0.0,
+                x1: LEGEND_X - 1.0,
+                y0: 0.0,
+                y1: H as f64,
+            })
+            .filter(|&(x, y, p)| coloured(p) && !plot.grown(2.0).contains((x as f64, y as f64)))
+            .take(5)
+            .collect();
+        assert!(
+            outside.is_empty(),
+            "coloured pixels outside the plot: {outside:?}"
+        );
+        // ... and the strokes are there, inside (the last drawn covers the others).
+        assert!(img.count(palette(3), plot) > 1000);
+    }
+
+    #[test]
+    fn png_is_anti_aliased_and_draws_the_text() {
+        let r = render_controls(&ControlsFigure {
+            title: "Control input u and desired control u_d",
+            tracks: six(),
+            u_max: 1.0,
+        })
+        .unwrap();
+        let img = Image::new(&r);
+        // The title (26 px DejaVu Sans, centred above the chart) is drawn: dark pixels, and
+        // grey edge pixels between them and the white page.
+        let title = Rect {
+            x0: 150.0,
+            x1: 650.0,
+            y0: 8.0,
+            y1: 40.0,
+        };
+        let dark = img.within(title).filter(|p| p.2 .0 < 80).count();
+        let edge = img
+            .within(title)
+            .filter(|p| p.2 .0 > 100 && p.2 .0 < 230 && p.2 .0 == p.2 .1)
+            .count();
+        assert!(
+            dark > 300 && edge > 300,
+            "title: {dark} dark, {edge} edge pixels"
+        );
+        // A track's solid line has blended pixels beside its pure ones (anti-aliasing).
+        let plot = Svg::new(&r).plot();
+        let (cr, cg, cb) = palette(0);
+        let blended = img
+            .within(plot)
+            .filter(|&(_, _, p)| {
+                p != palette(0) && p != WHITE && {
+                    // On the segment from the colour to white.
+                    let f = |c: u8, v: u8| (f64::from(v) - f64::from(c)) / (255.0 - f64::from(c));
+                    let (a, b) = (f(cg, p.1), f(cb, p.2));
+                    cr == 0 && p.0 < 255 && (a - b).abs() < 0.05 && a > 0.1 && a < 0.9
+                }
+            })
+            .count();
+        assert!(blended > 50, "{blended} blended pixels of track 0");
+    }
+
+    #[test]
+    fn goals_and_waypoints_are_diamonds_in_the_track_colour() {
+        let mut tracks = six().to_vec();
+        tracks[1].waypoints = vec![(0.0, 0.0), (-9.0, 3.0)];
+        tracks[4].waypoints = vec![(12.0, -10.0)];
+        let r = render_trajectories(&TrajectoryFigure {
+            title: "goals",
+            tracks: &tracks,
+            circle_radius: 1.0,
+            circle_every: 2.0,
+        })
+        .unwrap();
+        let svg = Svg::new(&r);
+        let plot = svg.plot();
+        let diamonds = |i: usize, fill: (u8, u8, u8)| -> Vec<(f64, f64)> {
+            svg.filled("polygon", fill)
+                .into_iter()
+                .filter(|e| e.points().len() == 4 && plot.contains_all(&e.points()))
+                .map(|e| centroid(&e.points()))
+                .inspect(|_| assert!(i < 6))
+                .collect()
+        };
+        // The goal (last point) filled in the colour, the waypoint before it hollow.
+        assert_eq!(diamonds(1, palette(1)).len(), 1);
+        assert_eq!(diamonds(4, palette(4)).len(), 1);
+        assert_eq!(diamonds(1, WHITE).len(), 1);
+        // A goal outside the tracks widens the axes: (12, -10) is inside the plot, right of
+        // and below the others' markers.
+        let goal4 = diamonds(4, palette(4))[0];
+        let goal1 = diamonds(1, palette(1))[0];
+        assert!(
+            goal4.0 > goal1.0 && goal4.1 > goal1.1,
+            "{goal4:?} {goal1:?}"
+        );
+        svg.assert_texts(&["goal", "waypoint"]);
+        // Without waypoints, no key.
+        assert!(!Svg::new(trajectories_fig()).texts().contains(&"goal"));
+    }
+
+    fn trajectories_fig() -> &'static Rendered {
+        static R: OnceLock<Rendered> = OnceLock::new();
+        cached(&R, || {
+            render_trajectories(&TrajectoryFigure {
+                title: "plain",
+                tracks: six(),
+                circle_radius: 1.0,
+                circle_every: 2.0,
+            })
+            .unwrap()
+        })
+    }
+
+    #[test]
+    fn a_non_finite_waypoint_is_rejected_naming_it() {
+        let mut tracks = six().to_vec();
+        tracks[2].waypoints = vec![(0.0, 0.0), (f64::NAN, 1.0)];
+        let e = render_trajectories(&TrajectoryFigure {
+            title: "bad",
+            tracks: &tracks,
+            circle_radius: 1.0,
+            circle_every: 2.0,
+        })
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("tracks[2].waypoints[1]: is (NaN, 1)"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn coinciding_controls_are_named_in_the_legend() {
+        // Vehicles 3, 4, 5 and 7 fly the same controls (within 1e-9), 6 differs by 1e-3.
+        let base = &six()[0];
+        let tracks: Vec<Track> = (3..8)
+            .map(|id| {
+                let d = match id {
+                    6 => 1e-3,
+                    7 => 1e-9,
+                    _ => 0.0,
+                };
+                Track {
+                    label: format!("vehicle {id}"),
+                    u: base.u.iter().map(|u| u + d).collect(),
+                    ..base.clone()
+                }
+            })
+            .collect();
+        let r = render_controls(&ControlsFigure {
+            title: "identical",
+            tracks: &tracks,
+            u_max: 1.0,
+        })
+        .unwrap();
+        let svg = Svg::new(&r);
+        svg.assert_texts(&["coinciding lines:", "vehicles 3–5, 7", "within 1e-6 rad/s"]);
+        // The figure without coinciding lines says nothing of them.
+        let distinct = Svg::new(controls_fig()).texts();
+        assert!(
+            !distinct.iter().any(|t| t.contains("coinciding")),
+            "{distinct:?}"
+        );
+        // Labels that are not "vehicle N" are listed as they are.
+        let named: Vec<Track> = ["alpha", "beta"]
+            .iter()
+            .map(|l| Track {
+                label: (*l).into(),
+                ..base.clone()
+            })
+            .collect();
+        let r = render_controls(&ControlsFigure {
+            title: "named",
+            tracks: &named,
+            u_max: 1.0,
+        })
+        .unwrap();
+        Svg::new(&r).assert_texts(&["alpha, beta"]);
+    }
+
+    fn controls_fig() -> &'static Rendered {
+        static R: OnceLock<Rendered> = OnceLock::new();
+        cached(&R, || {
+            render_controls(&ControlsFigure {
+                title: "six",
+                tracks: six(),
+                u_max: 1.0,
+            })
+            .unwrap()
+        })
+    }
+
+    #[test]
+    fn a_track_colour_overrides_its_position() {
+        let mut tracks = vec![six()[0].clone()];
+        tracks[0].colour = Some(5);
+        let r = render_controls(&ControlsFigure {
+            title: "one of many",
+            tracks: &tracks,
+            u_max: 1.0,
+        })
+        .unwrap();
+        let svg = Svg::new(&r);
+        assert!(!svg.polylines(palette(5), Some("2")).is_empty());
+        assert!(svg.polylines(palette(0), Some("2")).is_empty());
     }
 }
