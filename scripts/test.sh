@@ -9,3 +9,17 @@ rustup component add rustfmt clippy >/dev/null 2>&1 || true
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
+
+# --- The CLI without its default `mcap` feature (issue 14) -------------------------------------
+# `cargo test --workspace` above covers the feature; here the build without it stays clean and
+# `run --mcap` says how to get it (nothing is written).
+cargo clippy -p deconflict-cli --no-default-features --all-targets -- -D warnings
+nomcap="$(mktemp -d)"
+trap 'rm -rf "$nomcap"' EXIT
+if cargo run -q -p deconflict-cli --no-default-features -- run scenarios/head_on.toml \
+    --out "$nomcap/out" --mcap "$nomcap/run.mcap" >"$nomcap/log" 2>&1; then
+    echo "run --mcap succeeded without the mcap feature" >&2; exit 1
+fi
+grep -q 'built without the `mcap` feature.*--features mcap' "$nomcap/log" \
+    || { cat "$nomcap/log" >&2; exit 1; }
+test ! -e "$nomcap/out" && test ! -e "$nomcap/run.mcap"

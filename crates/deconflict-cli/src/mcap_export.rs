@@ -101,7 +101,10 @@ const STATE_COLOURS: [(&str, [f64; 4]); 4] = [
 ];
 
 /// Most degrees between two points of a drawn band arc.
-const ARC_STEP_DEG: f64 = 5.0;
+const ARC_STEP_DEG: f64 = 10.0;
+/// A drawn arc's points are rounded to 1 / this (units): they are a picture, and full
+/// precision would triple the file (the numbers are in `/bands/data`).
+const ARC_SCALE: f64 = 1e4;
 
 /// An MCAP file being written, one instant at a time ([`McapExport::observe`]).
 pub struct McapExport {
@@ -201,7 +204,9 @@ impl McapExport {
             }));
             poses.push(pose.clone());
 
-            let state = if step.nearest < 2.0 * v.radius {
+            let touching = (vehicles.get(step.nearest_index as usize))
+                .is_some_and(|other| step.nearest < v.radius + other.radius);
+            let state = if touching {
                 3
             } else if c.in_conflict {
                 2
@@ -386,14 +391,15 @@ fn foxglove_schema(name: &str, description: &str) -> String {
 }
 
 /// Points of the arc of radius `r` around `(x, y)` from heading `lo` to `hi` (rad), at most
-/// [`ARC_STEP_DEG`] apart.
+/// [`ARC_STEP_DEG`] apart, rounded to 1 / [`ARC_SCALE`].
 fn arc_points(x: f64, y: f64, r: f64, lo: f64, hi: f64) -> Vec<Value> {
     let width = (hi - lo).clamp(0.0, TAU);
     let n = ((width.to_degrees() / ARC_STEP_DEG).ceil() as usize).max(1);
     (0..=n)
         .map(|k| {
             let a = lo + width * k as f64 / n as f64;
-            json!({"x": x + r * a.cos(), "y": y + r * a.sin(), "z": 0.0})
+            let round = |v: f64| (v * ARC_SCALE).round() / ARC_SCALE;
+            json!({"x": round(x + r * a.cos()), "y": round(y + r * a.sin()), "z": 0.0})
         })
         .collect()
 }

@@ -19,7 +19,7 @@ pub(crate) enum Key {
     Dotted(RGBColor),
     /// The start marker.
     Triangle(RGBColor),
-    /// A goal (filled: `true`) or waypoint (hollow) diamond.
+    /// A goal (`true`: with a centre dot) or waypoint diamond outline.
     Diamond(RGBColor, bool),
     /// A vehicle-size circle.
     Ring(RGBColor),
@@ -133,15 +133,16 @@ fn key<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, key: Key, y: i32) -> A
             area.draw(&PathElement::new(outline, BLACK.stroke_width(1)))
         }
         Key::Diamond(c, filled) => {
-            let pts: Vec<_> = diamond(7)
+            let mut outline: Vec<_> = diamond(9)
                 .into_iter()
                 .map(|(dx, dy)| (mid + dx, y + dy))
                 .collect();
-            let fill = if filled { c } else { WHITE };
-            area.draw(&Polygon::new(pts.clone(), fill.filled()))?;
-            let mut outline = pts.clone();
-            outline.push(pts[0]);
-            area.draw(&PathElement::new(outline, c.stroke_width(2)))
+            outline.push(outline[0]);
+            area.draw(&PathElement::new(outline, c.stroke_width(2)))?;
+            if filled {
+                area.draw(&Circle::new((mid, y), 3, c.filled()))?;
+            }
+            Ok(())
         }
         Key::Ring(c) => area.draw(&Circle::new((mid, y), 9, c.stroke_width(2))),
         Key::Swatch(c) => area.draw(&Rectangle::new(

@@ -25,7 +25,7 @@ pub struct Track {
     /// nothing.
     pub desired_path: Option<[(f64, f64); 2]>,
     /// Goal and waypoints the vehicle steers for, in order (units): marked on trajectory
-    /// figures, the last one (the goal) filled, the others hollow. Empty draws nothing.
+    /// figures as diamonds, the last one (the goal) with a centre dot. Empty draws nothing.
     pub waypoints: Vec<(f64, f64)>,
     /// Palette index of the track's colour ([`palette`](crate::palette)); `None` uses the
     /// track's position in the figure's list. Set it when drawing a selection of vehicles, so

@@ -32,7 +32,7 @@ pub struct TrajectoryFigure<'a> {
 /// Most vehicle circles drawn along one track; a smaller `circle_every` is an input error.
 const MAX_CIRCLES_PER_TRACK: f64 = 10_000.0;
 /// Half-diagonal of a goal or waypoint marker, pixels.
-const WAYPOINT_SIZE: i32 = 7;
+const WAYPOINT_SIZE: i32 = 9;
 /// Segments of the polygon that draws one circle.
 const CIRCLE_SEGMENTS: usize = 72;
 
@@ -44,8 +44,9 @@ const CIRCLE_SEGMENTS: usize = 72;
 /// Each track is a solid line in [`palette`](crate::palette)`(i)`, its desired path dotted in the
 /// same colour, a triangle at the start points along the initial heading, and circles of radius
 /// `circle_radius` show the vehicle at `t[0]`, every `circle_every` seconds after, and at the
-/// last sample. Goals and waypoints (`waypoints`) are diamonds in the track's colour, the last
-/// (the goal) filled, and lie inside the axes. Both axes have the same units per pixel, so
+/// last sample. Goals and waypoints (`waypoints`) are diamond outlines in the track's colour,
+/// on top of everything, the last one (the goal) with a dot at its centre; they lie inside
+/// the axes. Both axes have the same units per pixel, so
 /// circles stay round.
 ///
 /// `circle_radius` must be finite and `>= 0` (0 draws no circles); `circle_every` must be `> 0`
@@ -174,23 +175,6 @@ impl Scene for TrajectoryFigure<'_> {
             }
         }
         for (i, track) in self.tracks.iter().enumerate() {
-            let c = colour(track.colour_index(i));
-            let last = track.waypoints.len().saturating_sub(1);
-            for (k, &p) in track.waypoints.iter().enumerate() {
-                let outline = diamond(WAYPOINT_SIZE);
-                let mut ring = outline.clone();
-                ring.push(outline[0]);
-                let body = if k == last {
-                    Polygon::new(outline, c.filled())
-                } else {
-                    Polygon::new(outline, WHITE.filled())
-                };
-                plot.draw(
-                    &(EmptyElement::at(p) + body + PathElement::new(ring, c.stroke_width(2))),
-                )?;
-            }
-        }
-        for (i, track) in self.tracks.iter().enumerate() {
             let tri = triangle(track.heading[0], 12.0);
             let mut outline = tri.clone();
             outline.push(tri[0]);
@@ -199,6 +183,23 @@ impl Scene for TrajectoryFigure<'_> {
                     + Polygon::new(tri, colour(track.colour_index(i)).filled())
                     + PathElement::new(outline, BLACK.stroke_width(1))),
             )?;
+        }
+
+        // Goals and waypoints last: a goal is often another vehicle's start (circle swaps),
+        // and an outline over the start marker leaves both visible.
+        for (i, track) in self.tracks.iter().enumerate() {
+            let c = colour(track.colour_index(i));
+            let last = track.waypoints.len().saturating_sub(1);
+            for (k, &p) in track.waypoints.iter().enumerate() {
+                let mut outline = diamond(WAYPOINT_SIZE);
+                outline.push(outline[0]);
+                let marker = EmptyElement::at(p) + PathElement::new(outline, c.stroke_width(2));
+                if k == last {
+                    plot.draw(&(marker + Circle::new((0, 0), 3, c.filled())))?;
+                } else {
+                    plot.draw(&marker)?;
+                }
+            }
         }
 
         let vehicles: Vec<Entry> = self

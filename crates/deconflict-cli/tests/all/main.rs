@@ -813,3 +813,231 @@ fn a_locked_output_directory_is_refused() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+/// `run --vehicles`: the control plot's selection (issue 14).
+mod vehicle_selection {
+    use super::*;
+
+    #[test]
+    fn the_control_plot_draws_the_selected_vehicles_in_their_colours() {
+        let tmp = TempDir::new().unwrap();
+        let out = tmp.path().join("out");
+        assert_success(&deconflict(&[
+            "run",
+            &scenario("random_disc.toml"),
+            "--duration",
+            "2",
+            "--vehicles",
+            "0,3-5",
+            "--out",
+            s(&out),
+        ]));
+        let controls = fs::read_to_string(out.join("controls.svg")).unwrap();
+        let legend = |svg: &str, label: &str| svg.contains(&format!(">\n{label}\n</text>"));
+        for id in [0, 3, 4, 5] {
+            assert!(legend(&controls, &format!("vehicle {id}")), "vehicle {id}");
+        }
+        for id in [1, 2, 6, 19] {
+            assert!(!legend(&controls, &format!("vehicle {id}")), "vehicle {id}");
+        }
+        // Vehicle 3 keeps its colour (palette 3: green) of the trajectories figure.
+        assert!(controls.contains("stroke=\"#289628\""));
+        assert!(!controls.contains("stroke=\"#D72828\""), "vehicle 1's red");
+        let trajectories = fs::read_to_string(out.join("trajectories.svg")).unwrap();
+        assert!(legend(&trajectories, "vehicle 19"));
+    }
+
+    #[test]
+    fn an_unknown_id_is_refused_naming_it() {
+        let tmp = TempDir::new().unwrap();
+        let out = tmp.path().join("out");
+        let o = deconflict(&[
+            "run",
+            &scenario("random_disc.toml"),
+            "--vehicles",
+            "2,0-25",
+            "--out",
+            s(&out),
+        ]);
+        assert_eq!(o.status.code(), Some(1));
+        assert_eq!(
+            stderr(&o).trim_end(),
+            "error: invalid --vehicles: no vehicle has id 20 (the run's 20 vehicles have ids 0 to 19)"
+        );
+        assert!(!out.exists());
+        let o = deconflict(&[
+            "run",
+            &scenario("random_disc.toml"),
+            "--vehicles",
+            "5-3",
+            "--out",
+            s(&out),
+        ]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(
+            stderr(&o).contains("the range 5-3 is empty"),
+            "{}",
+            stderr(&o)
+        );
+    }
+}
+
+/// `run --mcap`: the run as MCAP, read back with the `mcap` crate (issue 14).
+#[cfg(feature = "mcap")]
+mod mcap_export {
+    use std::collections::BTreeMap;
+
+    use super::*;
+
+    const TOPICS: [(&str, &str); 5] = [
+        ("/tf", "foxglove.FrameTransforms"),
+        ("/poses", "foxglove.PosesInFrame"),
+        ("/scene", "foxglove.SceneUpdate"),
+        ("/bands", "foxglove.SceneUpdate"),
+        ("/bands/data", "deconflict.HeadingBands"),
+    ];
+
+    fn export(dir: &Path, extra: &[&str]) -> Vec<u8> {
+        let file = dir.join("run.mcap");
+        let mut args = vec!["run", "--no-plots", "--out", s(dir), "--mcap", s(&file)];
+        args.extend_from_slice(extra);
+        let o = deconflict(&args);
+        assert_success(&o);
+        assert!(stdout(&o).contains("MCAP messages"), "{}", stdout(&o));
+        fs::read(file).unwrap()
+    }
+
+    #[test]
+    fn poses_scene_and_bands_read_back_and_match_the_trajectory() {
+        let tmp = TempDir::new().unwrap();
+        let file = scenario("paper_symmetric.toml");
+        let bytes = export(tmp.path(), &[&file, "--record-every", "50"]);
+        // 20 s at dt = 0.01 s: instants 0, 50, ..., 2000.
+        let instants = 41;
+
+        let mut by_topic: BTreeMap<String, Vec<(u64, serde_json::Value)>> = BTreeMap::new();
+        let mut raw_poses: Vec<String> = Vec::new();
+        for m in mcap::MessageStream::new(&bytes).unwrap() {
+            let m = m.unwrap();
+            let schema = m.channel.schema.as_ref().expect("a schema");
+            let want = TOPICS
+                .iter()
+                .find(|t| t.0 == m.channel.topic)
+                .expect("known topic");
+            assert_eq!(schema.name, want.1, "{}", m.channel.topic);
+            assert_eq!(schema.encoding, "jsonschema");
+            assert_eq!(m.channel.message_encoding, "json");
+            let schema_doc: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
+            assert_eq!(schema_doc["title"], want.1);
+            assert_eq!(m.log_time, m.publish_time);
+            if m.channel.topic == "/poses" {
+                raw_poses.push(String::from_utf8(m.data.to_vec()).unwrap());
+            }
+            by_topic
+                .entry(m.channel.topic.clone())
+                .or_default()
+                .push((m.log_time, serde_json::from_slice(&m.data).unwrap()));
+        }
+        assert_eq!(by_topic.len(), 5);
+        for (topic, msgs) in &by_topic {
+            assert_eq!(msgs.len(), instants, "{topic}");
+        }
+        let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
+        assert_eq!(summary.stats.unwrap().message_count, 5 * instants as u64);
+
+        // The pose of every vehicle at instant 10 (t = 5 s) is its trajectory.csv row.
+        let csv = fs::read_to_string(tmp.path().join("trajectory.csv")).unwrap();
+        let rows: Vec<Vec<&str>> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect())
+            .collect();
+        assert_eq!(rows.len(), 6 * instants);
+        let (log_time, poses) = &by_topic["/poses"][10];
+        assert_eq!(*log_time, 5_000_000_000);
+        assert_eq!(poses["timestamp"]["sec"], 5);
+        assert_eq!(poses["frame_id"], "world");
+        let poses = poses["poses"].as_array().unwrap();
+        assert_eq!(poses.len(), 6);
+        // serde_json's default float parsing is not exact: read the positions' own digits
+        // (Rust's `parse` is), in document order.
+        let exact = |key: &str| -> Vec<f64> {
+            let text = &raw_poses[10];
+            text.match_indices(key)
+                .map(|(k, _)| {
+                    let rest = &text[k + key.len()..];
+                    rest[..rest.find([',', '}']).unwrap()].parse().unwrap()
+                })
+                .collect()
+        };
+        let (xs, ys) = (exact("\"position\":{\"x\":"), exact(",\"y\":"));
+        assert_eq!(xs.len(), 6);
+        for (i, pose) in poses.iter().enumerate() {
+            let row = &rows[10 * 6 + i];
+            assert_eq!(row[0], "5");
+            assert_eq!(row[1], i.to_string());
+            let f = |k: usize| row[k].parse::<f64>().unwrap();
+            assert_eq!(xs[i], f(2), "x of vehicle {i}");
+            // ",\"y\":" also matches the orientation's y (0) before each position's y.
+            assert_eq!(ys[2 * i + 1], f(3), "y of vehicle {i}");
+            let p = &pose["position"];
+            assert!((p["x"].as_f64().unwrap() - f(2)).abs() < 1e-15);
+            let q = &pose["orientation"];
+            let h = 2.0 * q["z"].as_f64().unwrap().atan2(q["w"].as_f64().unwrap());
+            let d = (h - f(4)).rem_euclid(std::f64::consts::TAU);
+            assert!(d.min(std::f64::consts::TAU - d) < 1e-12, "heading of {i}");
+            // The same instant in the other topics.
+            let tf = &by_topic["/tf"][10].1["transforms"][i];
+            assert_eq!(tf["child_frame_id"], format!("vehicle_{i}"));
+            assert!((tf["translation"]["x"].as_f64().unwrap() - f(2)).abs() < 1e-15);
+            let scene = &by_topic["/scene"][10].1["entities"][i];
+            assert_eq!(scene["id"], format!("vehicle {i}"));
+            // A disc of radius d_sep / 2 = 1.
+            assert_eq!(scene["cylinders"][0]["size"]["x"].as_f64().unwrap(), 2.0);
+            assert_eq!(
+                scene["cylinders"][0]["pose"]["position"]["y"]
+                    .as_f64()
+                    .unwrap(),
+                f(3)
+            );
+            let data = &by_topic["/bands/data"][10].1["vehicles"][i];
+            assert_eq!(data["id"], i);
+            assert!((data["u"].as_f64().unwrap() - f(5)).abs() < 1e-15);
+            assert_eq!(data["in_conflict"].as_bool().unwrap(), row[9] == "true");
+        }
+        // At t = 0 all six head for the centre: every vehicle has conflicting headings,
+        // drawn as arcs around it.
+        let (t0, bands) = &by_topic["/bands/data"][0];
+        assert_eq!(*t0, 0);
+        for v in bands["vehicles"].as_array().unwrap() {
+            assert!(!v["bands"].as_array().unwrap().is_empty(), "{v}");
+        }
+        let arcs = &by_topic["/bands"][0].1["entities"][0]["lines"];
+        assert!(arcs[0]["points"].as_array().unwrap().len() >= 2);
+        let leftovers: Vec<_> = fs::read_dir(tmp.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".tmp"))
+            .collect();
+        assert!(leftovers.is_empty(), "{leftovers:?}");
+    }
+
+    #[test]
+    fn the_mcap_file_is_deterministic_whatever_the_thread_count() {
+        let tmp = TempDir::new().unwrap();
+        let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+        fs::create_dir(&a).unwrap();
+        fs::create_dir(&b).unwrap();
+        let file = scenario("circle_swap.toml");
+        let args = ["--duration", "3", "--record-every", "20"];
+        let one = export(
+            &a,
+            &[&[file.as_str(), "--threads", "1"][..], &args].concat(),
+        );
+        let two = export(
+            &b,
+            &[&[file.as_str(), "--threads", "2"][..], &args].concat(),
+        );
+        assert!(one == two, "MCAP bytes differ between 1 and 2 threads");
+    }
+}

@@ -1870,26 +1870,51 @@ mod crisp {
         .unwrap();
         let svg = Svg::new(&r);
         let plot = svg.plot();
-        let diamonds = |i: usize, fill: (u8, u8, u8)| -> Vec<(f64, f64)> {
-            svg.filled("polygon", fill)
+        // Diamond outlines (5 points, closed) in the track's colour, centred on the point.
+        let diamonds = |i: usize| -> Vec<(f64, f64)> {
+            svg.polylines(palette(i), Some("2"))
                 .into_iter()
-                .filter(|e| e.points().len() == 4 && plot.contains_all(&e.points()))
-                .map(|e| centroid(&e.points()))
-                .inspect(|_| assert!(i < 6))
+                .map(|e| e.points())
+                .filter(|p| p.len() == 5 && p[0] == p[4] && plot.contains_all(p))
+                .map(|p| centroid(&p[..4]))
                 .collect()
         };
-        // The goal (last point) filled in the colour, the waypoint before it hollow.
-        assert_eq!(diamonds(1, palette(1)).len(), 1);
-        assert_eq!(diamonds(4, palette(4)).len(), 1);
-        assert_eq!(diamonds(1, WHITE).len(), 1);
+        let dots = |i: usize| -> Vec<(f64, f64)> {
+            svg.filled("circle", palette(i))
+                .into_iter()
+                .filter(|e| e.num("r") == 3.0)
+                .map(|e| (e.num("cx"), e.num("cy")))
+                .filter(|&c| plot.contains(c))
+                .collect()
+        };
+        assert_eq!(diamonds(1).len(), 2);
+        assert_eq!(diamonds(4).len(), 1);
+        assert!(diamonds(0).is_empty());
+        // The goal (the last point) has a dot in its diamond, the waypoint before it none.
+        let (goal1, goal4) = (dots(1), dots(4));
+        assert_eq!((goal1.len(), goal4.len()), (1, 1));
+        assert!(
+            diamonds(1)
+                .iter()
+                .filter(|&&c| near(c.0, goal1[0].0, 1.0) && near(c.1, goal1[0].1, 1.0))
+                .count()
+                == 1
+        );
         // A goal outside the tracks widens the axes: (12, -10) is inside the plot, right of
-        // and below the others' markers.
-        let goal4 = diamonds(4, palette(4))[0];
-        let goal1 = diamonds(1, palette(1))[0];
+        // and below the goal at (-9, 3).
+        let (goal1, goal4) = (goal1[0], goal4[0]);
         assert!(
             goal4.0 > goal1.0 && goal4.1 > goal1.1,
             "{goal4:?} {goal1:?}"
         );
+        // Markers are drawn last, over the paths and start markers (the last start marker
+        // is track 5's triangle).
+        let last_start = r
+            .svg
+            .rfind(&format!("fill=\"{}\"", hex(palette(5))))
+            .unwrap();
+        let first_marker = r.svg.find(" r=\"3\"").unwrap();
+        assert!(first_marker > last_start);
         svg.assert_texts(&["goal", "waypoint"]);
         // Without waypoints, no key.
         assert!(!Svg::new(trajectories_fig()).texts().contains(&"goal"));
