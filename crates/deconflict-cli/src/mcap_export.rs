@@ -22,9 +22,11 @@
 //! entity's metadata. The file is written whole (temporary file, renamed at the end), without
 //! compression (the `mcap` crate's compressors are C libraries).
 //!
-//! # Runtime
+//! # Runtime and size
 //! The bands are the cones of every vehicle against all others, O(n² + n k log k) per written
-//! instant for n vehicles sensing k each: thin large runs with `--record-every`.
+//! instant for n vehicles sensing k each. About 2.6 kB per vehicle per written instant
+//! (`random_disc --sensing-range 8`, 20 vehicles, 4001 instants: 207 MB in 1 s of CPU;
+//! `--record-every 10`: 21 MB): thin large runs with `--record-every`.
 
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;
@@ -34,7 +36,8 @@ use anyhow::{Context, Result};
 use deconflict_sim::{world_bands, SimError, WholeFile, World};
 use mcap::records::MessageHeader;
 use mcap::write::NoSeek;
-use serde_json::{json, Value};
+use serde::Serialize;
+use serde_json::json;
 
 /// The JSON schema of `/bands/data` (`deconflict.HeadingBands`).
 pub const HEADING_BANDS_SCHEMA: &str = r#"{
@@ -115,6 +118,7 @@ pub struct McapExport {
     sequence: u32,
     messages: u64,
     order: Vec<usize>,
+    buf: Vec<u8>,
 }
 
 /// A written file's summary.
@@ -167,6 +171,7 @@ impl McapExport {
             sequence: 0,
             messages: 0,
             order: Vec::new(),
+            buf: Vec::new(),
         })
     }
 
@@ -176,33 +181,53 @@ impl McapExport {
         if !world.step_index().is_multiple_of(self.every) {
             return Ok(());
         }
-        let t = world.time();
-        let ns = (t * 1e9).round() as u64;
-        let stamp = json!({"sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000});
+        let ns = (world.time() * 1e9).round() as u64;
+        let timestamp = Time {
+            sec: ns / 1_000_000_000,
+            nsec: ns % 1_000_000_000,
+        };
         let vehicles = world.vehicles();
         // By id, whatever order the world keeps its vehicles in.
         self.order.clear();
         self.order.extend(0..vehicles.len());
         self.order.sort_by_key(|&i| vehicles[i].id);
 
-        let (mut tf, mut poses, mut scene, mut arcs, mut data) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let n = self.order.len();
+        let (mut tf, mut poses, mut scene, mut arcs, mut data) = (
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+            Vec::with_capacity(n),
+        );
         for &i in &self.order {
             let (v, s) = (&vehicles[i], &world.states()[i]);
             let step = &world.steps()[i];
             let c = &step.command;
-            let (x, y, h) = (s.position.x, s.position.y, s.heading);
-            let position = json!({"x": x, "y": y, "z": 0.0});
-            let rotation = json!({"x": 0.0, "y": 0.0, "z": (h / 2.0).sin(), "w": (h / 2.0).cos()});
-            let pose = json!({"position": position, "orientation": rotation});
-            tf.push(json!({
-                "timestamp": stamp,
-                "parent_frame_id": "world",
-                "child_frame_id": format!("vehicle_{}", v.id),
-                "translation": position,
-                "rotation": rotation,
-            }));
-            poses.push(pose.clone());
+            let h = s.heading;
+            let position = Vector3 {
+                x: s.position.x,
+                y: s.position.y,
+                z: 0.0,
+            };
+            let orientation = Quaternion {
+                x: 0.0,
+                y: 0.0,
+                z: (h / 2.0).sin(),
+                w: (h / 2.0).cos(),
+            };
+            let pose = Pose {
+                position,
+                orientation,
+            };
+            tf.push(FrameTransform {
+                timestamp,
+                parent_frame_id: "world",
+                child_frame_id: format!("vehicle_{}", v.id),
+                translation: position,
+                rotation: orientation,
+            });
+            poses.push(pose);
 
             let touching = (vehicles.get(step.nearest_index as usize))
                 .is_some_and(|other| step.nearest < v.radius + other.radius);
@@ -216,90 +241,110 @@ impl McapExport {
                 0
             };
             let (state_name, rgba) = STATE_COLOURS[state];
-            let colour = |a: [f64; 4]| json!({"r": a[0], "g": a[1], "b": a[2], "a": a[3]});
             let r = v.radius;
-            scene.push(json!({
-                "timestamp": stamp,
-                "frame_id": "world",
-                "id": format!("vehicle {}", v.id),
-                "lifetime": {"sec": 0, "nsec": 0},
-                "frame_locked": false,
-                "metadata": [{"key": "state", "value": state_name}],
-                "cylinders": [{
-                    "pose": pose,
-                    "size": {"x": 2.0 * r, "y": 2.0 * r, "z": 0.02 * r},
-                    "bottom_scale": 1.0,
-                    "top_scale": 1.0,
-                    "color": colour(rgba),
+            let metadata = [KeyValue {
+                key: "state",
+                value: state_name,
+            }];
+            scene.push(Entity {
+                timestamp,
+                frame_id: "world",
+                id: format!("vehicle {}", v.id),
+                lifetime: Time::ZERO,
+                frame_locked: false,
+                metadata,
+                cylinders: vec![Cylinder {
+                    pose,
+                    size: Vector3 {
+                        x: 2.0 * r,
+                        y: 2.0 * r,
+                        z: 0.02 * r,
+                    },
+                    bottom_scale: 1.0,
+                    top_scale: 1.0,
+                    color: Color::from(rgba),
                 }],
-                "arrows": [{
-                    "pose": pose,
-                    "shaft_length": 1.2 * r,
-                    "shaft_diameter": 0.12 * r,
-                    "head_length": 0.4 * r,
-                    "head_diameter": 0.3 * r,
-                    "color": colour([0.1, 0.1, 0.1, 1.0]),
+                arrows: vec![Arrow {
+                    pose,
+                    shaft_length: 1.2 * r,
+                    shaft_diameter: 0.12 * r,
+                    head_length: 0.4 * r,
+                    head_diameter: 0.3 * r,
+                    color: Color::from([0.1, 0.1, 0.1, 1.0]),
                 }],
-            }));
+                lines: Vec::new(),
+            });
 
             let b = world_bands(world, i)?;
-            let lines: Vec<Value> = b
-                .bands
-                .iter()
-                .map(|&(lo, hi)| {
-                    json!({
-                        "type": 0,
-                        "pose": {"position": {"x": 0.0, "y": 0.0, "z": 0.0},
-                                 "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
-                        "thickness": 0.15 * r,
-                        "scale_invariant": false,
-                        "points": arc_points(x, y, 1.6 * r, lo, hi),
-                        "color": colour([0.85, 0.1, 0.1, 0.8]),
-                        "colors": [],
-                        "indices": [],
+            arcs.push(Entity {
+                timestamp,
+                frame_id: "world",
+                id: format!("bands {}", v.id),
+                lifetime: Time::ZERO,
+                frame_locked: false,
+                metadata,
+                cylinders: Vec::new(),
+                arrows: Vec::new(),
+                lines: (b.bands.iter())
+                    .map(|&(lo, hi)| Line {
+                        r#type: 0,
+                        pose: Pose::IDENTITY,
+                        thickness: 0.15 * r,
+                        scale_invariant: false,
+                        points: arc_points(position.x, position.y, 1.6 * r, lo, hi),
+                        color: Color::from([0.85, 0.1, 0.1, 0.8]),
+                        colors: [],
+                        indices: [],
                     })
-                })
-                .collect();
-            arcs.push(json!({
-                "timestamp": stamp,
-                "frame_id": "world",
-                "id": format!("bands {}", v.id),
-                "lifetime": {"sec": 0, "nsec": 0},
-                "frame_locked": false,
-                "metadata": [{"key": "state", "value": state_name}],
-                "lines": lines,
-            }));
-            data.push(json!({
-                "id": v.id,
-                "in_conflict": c.in_conflict,
-                "gamma_plus": finite_or_null(c.gamma_plus),
-                "gamma_minus": finite_or_null(c.gamma_minus),
-                "u": c.u,
-                "u_desired": c.u_desired,
-                "bands": b.bands.iter().map(|&(lo, hi)| json!({"lo": lo, "hi": hi})).collect::<Vec<_>>(),
-            }));
+                    .collect(),
+            });
+            data.push(VehicleBandsMsg {
+                id: v.id,
+                in_conflict: c.in_conflict,
+                gamma_plus: c.gamma_plus.is_finite().then_some(c.gamma_plus),
+                gamma_minus: c.gamma_minus.is_finite().then_some(c.gamma_minus),
+                u: c.u,
+                u_desired: c.u_desired,
+                bands: b.bands.iter().map(|&(lo, hi)| Band { lo, hi }).collect(),
+            });
         }
-        let messages = [
-            json!({"transforms": tf}),
-            json!({"timestamp": stamp, "frame_id": "world", "poses": poses}),
-            json!({"deletions": [], "entities": scene}),
-            json!({"deletions": [], "entities": arcs}),
-            json!({"timestamp": stamp, "vehicles": data}),
+        let messages: [&dyn erased::Json; TOPICS.len()] = [
+            &FrameTransforms { transforms: tf },
+            &PosesInFrame {
+                timestamp,
+                frame_id: "world",
+                poses,
+            },
+            &SceneUpdate {
+                deletions: [],
+                entities: scene,
+            },
+            &SceneUpdate {
+                deletions: [],
+                entities: arcs,
+            },
+            &HeadingBands {
+                timestamp,
+                vehicles: data,
+            },
         ];
         for (channel, message) in self.channels.into_iter().zip(messages) {
+            let io = |e: String| SimError::Io {
+                path: self.path.clone(),
+                source: std::io::Error::other(e),
+            };
+            self.buf.clear();
+            message
+                .write_json(&mut self.buf)
+                .map_err(|e| io(e.to_string()))?;
             let header = MessageHeader {
                 channel_id: channel,
                 sequence: self.sequence,
                 log_time: ns,
                 publish_time: ns,
             };
-            let io = |e: String| SimError::Io {
-                path: self.path.clone(),
-                source: std::io::Error::other(e),
-            };
-            let bytes = serde_json::to_vec(&message).map_err(|e| io(e.to_string()))?;
             self.writer
-                .write_to_known_channel(&header, &bytes)
+                .write_to_known_channel(&header, &self.buf)
                 .map_err(|e| io(e.to_string()))?;
             self.messages += 1;
         }
@@ -392,23 +437,196 @@ fn foxglove_schema(name: &str, description: &str) -> String {
 
 /// Points of the arc of radius `r` around `(x, y)` from heading `lo` to `hi` (rad), at most
 /// [`ARC_STEP_DEG`] apart, rounded to 1 / [`ARC_SCALE`].
-fn arc_points(x: f64, y: f64, r: f64, lo: f64, hi: f64) -> Vec<Value> {
+fn arc_points(x: f64, y: f64, r: f64, lo: f64, hi: f64) -> Vec<Vector3> {
     let width = (hi - lo).clamp(0.0, TAU);
     let n = ((width.to_degrees() / ARC_STEP_DEG).ceil() as usize).max(1);
+    let round = |v: f64| (v * ARC_SCALE).round() / ARC_SCALE;
     (0..=n)
         .map(|k| {
             let a = lo + width * k as f64 / n as f64;
-            let round = |v: f64| (v * ARC_SCALE).round() / ARC_SCALE;
-            json!({"x": round(x + r * a.cos()), "y": round(y + r * a.sin()), "z": 0.0})
+            Vector3 {
+                x: round(x + r * a.cos()),
+                y: round(y + r * a.sin()),
+                z: 0.0,
+            }
         })
         .collect()
 }
 
-/// `v`, or JSON null if it is not finite (γ± without a cone).
-fn finite_or_null(v: f64) -> Value {
-    if v.is_finite() {
-        json!(v)
-    } else {
-        Value::Null
+/// The messages, serialised as they are declared (Foxglove's field names).
+mod erased {
+    /// A message that writes itself as JSON.
+    pub(super) trait Json {
+        fn write_json(&self, out: &mut Vec<u8>) -> serde_json::Result<()>;
     }
+
+    impl<T: serde::Serialize> Json for T {
+        fn write_json(&self, out: &mut Vec<u8>) -> serde_json::Result<()> {
+            serde_json::to_writer(out, self)
+        }
+    }
+}
+
+/// `time` / `duration` of Foxglove's schemas.
+#[derive(Clone, Copy, Serialize)]
+struct Time {
+    sec: u64,
+    nsec: u64,
+}
+
+impl Time {
+    const ZERO: Time = Time { sec: 0, nsec: 0 };
+}
+
+#[derive(Clone, Copy, Serialize)]
+struct Vector3 {
+    x: f64,
+    y: f64,
+    z: f64,
+}
+
+#[derive(Clone, Copy, Serialize)]
+struct Quaternion {
+    x: f64,
+    y: f64,
+    z: f64,
+    w: f64,
+}
+
+#[derive(Clone, Copy, Serialize)]
+struct Pose {
+    position: Vector3,
+    orientation: Quaternion,
+}
+
+impl Pose {
+    const IDENTITY: Pose = Pose {
+        position: Vector3 {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+        },
+        orientation: Quaternion {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+            w: 1.0,
+        },
+    };
+}
+
+#[derive(Clone, Copy, Serialize)]
+struct Color {
+    r: f64,
+    g: f64,
+    b: f64,
+    a: f64,
+}
+
+impl From<[f64; 4]> for Color {
+    fn from([r, g, b, a]: [f64; 4]) -> Self {
+        Color { r, g, b, a }
+    }
+}
+
+#[derive(Serialize)]
+struct FrameTransform {
+    timestamp: Time,
+    parent_frame_id: &'static str,
+    child_frame_id: String,
+    translation: Vector3,
+    rotation: Quaternion,
+}
+
+#[derive(Serialize)]
+struct FrameTransforms {
+    transforms: Vec<FrameTransform>,
+}
+
+#[derive(Serialize)]
+struct PosesInFrame {
+    timestamp: Time,
+    frame_id: &'static str,
+    poses: Vec<Pose>,
+}
+
+#[derive(Clone, Copy, Serialize)]
+struct KeyValue {
+    key: &'static str,
+    value: &'static str,
+}
+
+#[derive(Serialize)]
+struct Cylinder {
+    pose: Pose,
+    size: Vector3,
+    bottom_scale: f64,
+    top_scale: f64,
+    color: Color,
+}
+
+#[derive(Serialize)]
+struct Arrow {
+    pose: Pose,
+    shaft_length: f64,
+    shaft_diameter: f64,
+    head_length: f64,
+    head_diameter: f64,
+    color: Color,
+}
+
+#[derive(Serialize)]
+struct Line {
+    /// 0: LINE_STRIP.
+    r#type: u8,
+    pose: Pose,
+    thickness: f64,
+    scale_invariant: bool,
+    points: Vec<Vector3>,
+    color: Color,
+    colors: [Color; 0],
+    indices: [u32; 0],
+}
+
+#[derive(Serialize)]
+struct Entity {
+    timestamp: Time,
+    frame_id: &'static str,
+    id: String,
+    lifetime: Time,
+    frame_locked: bool,
+    metadata: [KeyValue; 1],
+    cylinders: Vec<Cylinder>,
+    arrows: Vec<Arrow>,
+    lines: Vec<Line>,
+}
+
+#[derive(Serialize)]
+struct SceneUpdate {
+    deletions: [u8; 0],
+    entities: Vec<Entity>,
+}
+
+#[derive(Serialize)]
+struct Band {
+    lo: f64,
+    hi: f64,
+}
+
+#[derive(Serialize)]
+struct VehicleBandsMsg {
+    id: u32,
+    in_conflict: bool,
+    /// `None` (JSON null) without a cone.
+    gamma_plus: Option<f64>,
+    gamma_minus: Option<f64>,
+    u: f64,
+    u_desired: f64,
+    bands: Vec<Band>,
+}
+
+#[derive(Serialize)]
+struct HeadingBands {
+    timestamp: Time,
+    vehicles: Vec<VehicleBandsMsg>,
 }

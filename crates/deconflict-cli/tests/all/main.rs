@@ -961,25 +961,25 @@ mod mcap_export {
         assert_eq!(poses.len(), 6);
         // serde_json's default float parsing is not exact: read the positions' own digits
         // (Rust's `parse` is), in document order.
-        let exact = |key: &str| -> Vec<f64> {
+        let exact: Vec<(f64, f64)> = {
             let text = &raw_poses[10];
+            let key = "\"position\":{\"x\":";
             text.match_indices(key)
                 .map(|(k, _)| {
                     let rest = &text[k + key.len()..];
-                    rest[..rest.find([',', '}']).unwrap()].parse().unwrap()
+                    let (x, rest) = rest.split_once(",\"y\":").unwrap();
+                    let y = &rest[..rest.find([',', '}']).unwrap()];
+                    (x.parse().unwrap(), y.parse().unwrap())
                 })
                 .collect()
         };
-        let (xs, ys) = (exact("\"position\":{\"x\":"), exact(",\"y\":"));
-        assert_eq!(xs.len(), 6);
+        assert_eq!(exact.len(), 6);
         for (i, pose) in poses.iter().enumerate() {
             let row = &rows[10 * 6 + i];
             assert_eq!(row[0], "5");
             assert_eq!(row[1], i.to_string());
             let f = |k: usize| row[k].parse::<f64>().unwrap();
-            assert_eq!(xs[i], f(2), "x of vehicle {i}");
-            // ",\"y\":" also matches the orientation's y (0) before each position's y.
-            assert_eq!(ys[2 * i + 1], f(3), "y of vehicle {i}");
+            assert_eq!(exact[i], (f(2), f(3)), "position of vehicle {i}");
             let p = &pose["position"];
             assert!((p["x"].as_f64().unwrap() - f(2)).abs() < 1e-15);
             let q = &pose["orientation"];
