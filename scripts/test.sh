@@ -10,13 +10,14 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
 
-# --- The CLI without its default `mcap` feature (issue 14) -------------------------------------
-# `cargo test --workspace` above covers the feature; here the build without it stays clean and
-# `run --mcap` says how to get it (nothing is written).
-cargo clippy -p deconflict-cli --no-default-features --all-targets -- -D warnings
+# --- The CLI's optional `mcap` feature (issue 14) -----------------------------------------------
+# With it: clippy and the CLI's tests (the MCAP read back). Without it (the default build):
+# `run --mcap` says how to get it, and nothing is written.
+cargo clippy -p deconflict-cli --features mcap --all-targets -- -D warnings
+cargo test -p deconflict-cli --features mcap
 nomcap="$(mktemp -d)"
 trap 'rm -rf "$nomcap"' EXIT
-if cargo run -q -p deconflict-cli --no-default-features -- run scenarios/head_on.toml \
+if cargo run -q -p deconflict-cli -- run scenarios/head_on.toml \
     --out "$nomcap/out" --mcap "$nomcap/run.mcap" >"$nomcap/log" 2>&1; then
     echo "run --mcap succeeded without the mcap feature" >&2; exit 1
 fi

@@ -92,7 +92,8 @@ Writes into DIR:
   trajectories.svg/.png, controls.svg/.png   (skipped for more than 200 vehicles; goals and
                    waypoints marked; --vehicles selects the control plot's vehicles)
 With --mcap FILE, also FILE: the run as MCAP, JSON messages with Foxglove's schemas, log time
-= simulation time (crates/deconflict-cli/src/mcap_export.rs lists the topics).
+= simulation time (crates/deconflict-cli/src/mcap_export.rs lists the topics; needs a build
+with `--features mcap`).
 
 All input is checked before DIR is created: a bad file gives a one-line `error: ...` naming the
 file, line and field, and exit status 1 (a bad flag: 2). Vehicles starting closer than d_sep
@@ -169,7 +170,7 @@ pub struct RunArgs {
 
     /// Also write the run as MCAP for Foxglove / ROS 2 tools: poses (/tf, /poses), discs and
     /// headings (/scene), conflicting-heading bands (/bands, /bands/data); every
-    /// --record-every-th instant
+    /// --record-every-th instant (needs a build with `--features mcap`)
     #[arg(long, value_name = "FILE")]
     pub mcap: Option<PathBuf>,
 }

@@ -20,8 +20,8 @@ impl McapExport {
     /// Refuses: this build has no MCAP writer.
     pub fn create(path: &Path, _every: usize) -> Result<Self> {
         anyhow::bail!(
-            "--mcap {}: this deconflict was built without the `mcap` feature (on by default); \
-             rebuild with `cargo build --release -p deconflict-cli --features mcap`",
+            "--mcap {}: this deconflict was built without the `mcap` feature; rebuild with \
+             `cargo build --release -p deconflict-cli --features mcap`",
             path.display()
         )
     }
