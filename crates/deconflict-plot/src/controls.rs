@@ -212,13 +212,16 @@ impl Scene for ControlsFigure<'_> {
         if !coinciding.is_empty() {
             // The line drawn last (the group's last track) is the one that shows.
             let mut note = vec![Entry::new(Key::Blank, "coinciding lines:")];
-            note.extend(coinciding.iter().map(|g| {
+            for g in &coinciding {
                 let last = g[g.len() - 1];
-                Entry::new(
-                    Key::Line(colour(self.tracks[last].colour_index(last))),
-                    group_label(g.iter().map(|&k| self.tracks[k].label.as_str())),
-                )
-            }));
+                let mut key = Key::Line(colour(self.tracks[last].colour_index(last)));
+                let label = group_label(g.iter().map(|&k| self.tracks[k].label.as_str()));
+                // A long list goes on over the next lines (at most 3), not cut.
+                for (k, line) in legend::wrap(&label, 3).into_iter().enumerate() {
+                    note.push(Entry::new(if k == 0 { key } else { Key::Blank }, line));
+                    key = Key::Blank;
+                }
+            }
             note.push(Entry::new(
                 Key::Blank,
                 format!("within {COINCIDE_TOLERANCE:e} rad/s"),

@@ -9,7 +9,7 @@ use crate::scene::AreaResult;
 use crate::style::{diamond, triangle, FONT, LEGEND_SIZE};
 
 /// What is drawn in front of a legend entry's text.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Key {
     /// A solid line.
     Line(RGBColor),
@@ -88,6 +88,23 @@ pub(crate) fn draw<DB: DrawingBackend>(
         }
     }
     Ok(())
+}
+
+/// `text` broken after commas into lines that fit a legend row, at most `max_lines` (the
+/// last one is cut with an ellipsis by the legend if the rest does not fit).
+pub(crate) fn wrap(text: &str, max_lines: usize) -> Vec<String> {
+    let mut lines: Vec<String> = vec![String::new()];
+    for word in text.split_inclusive(", ") {
+        let full = lines.len() == max_lines;
+        let cur = lines.last_mut().expect("one line at least");
+        let fits = cur.chars().count() + word.trim_end().chars().count() <= MAX_CHARS;
+        if cur.is_empty() || fits || full {
+            cur.push_str(word);
+        } else {
+            lines.push(word.to_owned());
+        }
+    }
+    lines.iter().map(|l| l.trim_end().to_owned()).collect()
 }
 
 fn label<DB: DrawingBackend>(

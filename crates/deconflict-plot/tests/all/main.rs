@@ -1998,6 +1998,24 @@ mod crisp {
         })
         .unwrap();
         Svg::new(&r).assert_texts(&["alpha, beta"]);
+        // A long list goes on over the next lines.
+        let many: Vec<Track> = (0..40)
+            .map(|id| Track {
+                label: format!("vehicle {}", 3 * id),
+                ..base.clone()
+            })
+            .collect();
+        let r = render_controls(&ControlsFigure {
+            title: "many",
+            tracks: &many,
+            u_max: 1.0,
+        })
+        .unwrap();
+        Svg::new(&r).assert_texts(&[
+            "vehicles 0, 3, 6,",
+            "9, 12, 15, 18, 21,",
+            "24, 27, 30, 33, 36…",
+        ]);
     }
 
     fn controls_fig() -> &'static Rendered {
