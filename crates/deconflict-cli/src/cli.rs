@@ -107,10 +107,14 @@ Writes into DIR:
                    re-sorted as they fly, each time the fastest can have crossed R)
   metrics.json     min_separation, collisions, first_conflict_free_time, relapses,
                    per-vehicle metrics, steps, dt, duration, policy, n, ...
-  trajectories.svg/.png, controls.svg/.png   (skipped for more than 200 vehicles)
+  trajectories.svg/.png, controls.svg/.png   (skipped for more than 200 vehicles; goals and
+                   waypoints marked; --vehicles selects the control plot's vehicles)
   replay.html      the run animated in the browser, one self-contained file (no network);
                    at most 2001 frames and 10^6 vehicle-frames, each a multiple of
                    --record-every; skipped with --no-replay or above 10^5 vehicles
+With --mcap FILE, also FILE: the run as MCAP, JSON messages with Foxglove's schemas, log time
+= simulation time (crates/deconflict-cli/src/mcap_export.rs lists the topics; needs a build
+with `--features mcap`).
 
 All input is checked before DIR is created: a bad file gives a one-line `error: ...` naming the
 file, line and field, and exit status 1 (a bad flag: 2). Vehicles starting closer than d_sep
@@ -185,6 +189,16 @@ pub struct RunArgs {
     /// Do not write replay.html (the animated replay; it changes no other file)
     #[arg(long)]
     pub no_replay: bool,
+
+    /// Draw only these vehicles in controls.svg/.png: ids and ranges, e.g. 0,3,5 or 0-9
+    #[arg(long, value_name = "IDS")]
+    pub vehicles: Option<crate::vehicle_select::VehicleSelection>,
+
+    /// Also write the run as MCAP for Foxglove / ROS 2 tools: poses (/tf, /poses), discs and
+    /// headings (/scene), conflicting-heading bands (/bands, /bands/data); every
+    /// --record-every-th instant (needs a build with `--features mcap`)
+    #[arg(long, value_name = "FILE")]
+    pub mcap: Option<PathBuf>,
 }
 
 /// The law's parameters as flags (run and bands).

@@ -10,11 +10,17 @@ mod cli;
 mod compare;
 mod figures;
 mod help;
+#[cfg(feature = "mcap")]
+mod mcap_export;
+#[cfg(not(feature = "mcap"))]
+#[path = "mcap_disabled.rs"]
+mod mcap_export;
 mod output;
 mod progress;
 mod replay;
 mod reproduce;
 mod run;
+mod vehicle_select;
 
 use std::io::ErrorKind;
 use std::process::ExitCode;

@@ -6,10 +6,10 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::scene::AreaResult;
-use crate::style::{triangle, FONT, LEGEND_SIZE};
+use crate::style::{diamond, triangle, FONT, LEGEND_SIZE};
 
 /// What is drawn in front of a legend entry's text.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Key {
     /// A solid line.
     Line(RGBColor),
@@ -19,6 +19,8 @@ pub(crate) enum Key {
     Dotted(RGBColor),
     /// The start marker.
     Triangle(RGBColor),
+    /// A goal (`true`: with a centre dot) or waypoint diamond outline.
+    Diamond(RGBColor, bool),
     /// A vehicle-size circle.
     Ring(RGBColor),
     /// A filled box (shaded regions).
@@ -88,6 +90,23 @@ pub(crate) fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
+/// `text` broken after commas into lines that fit a legend row, at most `max_lines` (the
+/// last one is cut with an ellipsis by the legend if the rest does not fit).
+pub(crate) fn wrap(text: &str, max_lines: usize) -> Vec<String> {
+    let mut lines: Vec<String> = vec![String::new()];
+    for word in text.split_inclusive(", ") {
+        let full = lines.len() == max_lines;
+        let cur = lines.last_mut().expect("one line at least");
+        let fits = cur.chars().count() + word.trim_end().chars().count() <= MAX_CHARS;
+        if cur.is_empty() || fits || full {
+            cur.push_str(word);
+        } else {
+            lines.push(word.to_owned());
+        }
+    }
+    lines.iter().map(|l| l.trim_end().to_owned()).collect()
+}
+
 fn label<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     text: &str,
@@ -129,6 +148,18 @@ fn key<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, key: Key, y: i32) -> A
             let mut outline = pts.clone();
             outline.push(pts[0]);
             area.draw(&PathElement::new(outline, BLACK.stroke_width(1)))
+        }
+        Key::Diamond(c, filled) => {
+            let mut outline: Vec<_> = diamond(9)
+                .into_iter()
+                .map(|(dx, dy)| (mid + dx, y + dy))
+                .collect();
+            outline.push(outline[0]);
+            area.draw(&PathElement::new(outline, c.stroke_width(2)))?;
+            if filled {
+                area.draw(&Circle::new((mid, y), 3, c.filled()))?;
+            }
+            Ok(())
         }
         Key::Ring(c) => area.draw(&Circle::new((mid, y), 9, c.stroke_width(2))),
         Key::Swatch(c) => area.draw(&Rectangle::new(
