@@ -28,6 +28,8 @@ if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"
 fi
 python="$(cd "$venv" && pwd)/bin/python"
+# maturin's build hook runs the `maturin` of the environment: put its bin first on PATH.
+export PATH="$(dirname "$python"):$PATH"
 "$python" -m pip install --quiet --disable-pip-version-check "maturin>=1.5,<2" numpy pandas pytest
 "$python" -m pip install --quiet --disable-pip-version-check --no-build-isolation \
     ./crates/deconflict-py
