@@ -387,10 +387,8 @@ fn collision_warning(s: &RunSummary) -> String {
 mod tests {
     use super::*;
 
-    /// The summary counts every colliding pair, not the ones metrics.json lists (at most
-    /// `RunSummary::MAX_LISTED`).
-    #[test]
-    fn summary_counts_pairs_beyond_the_listed_ones() {
+    /// The summary of two vehicles that start 1 apart (inside d_sep = 2), flown 0.1 s.
+    fn colliding_pair() -> RunSummary {
         let scenario = Scenario::parse(
             "duration = 0.1\n[[vehicles]]\nx = 0.0\ny = 0.0\nheading = 0.0\n\
              [[vehicles]]\nx = 1.0\ny = 0.0\nheading = 3.14159\n",
@@ -400,7 +398,14 @@ mod tests {
         .unwrap();
         let mut world = scenario.world().unwrap();
         world.run(|_| Ok(())).unwrap();
-        let mut summary = RunSummary::of(&world, "pair");
+        RunSummary::of(&world, "pair")
+    }
+
+    /// The summary counts every colliding pair, not the ones metrics.json lists (at most
+    /// `RunSummary::MAX_LISTED`).
+    #[test]
+    fn summary_counts_pairs_beyond_the_listed_ones() {
+        let mut summary = colliding_pair();
         assert_eq!(summary.collision_pair_count, 1);
         summary.collision_pair_count = RunSummary::MAX_LISTED + 5;
         let text = summary_text(&summary, 1.0, 1, Path::new("out"), 0, "");
@@ -414,16 +419,7 @@ mod tests {
     /// warning.
     #[test]
     fn the_summary_says_plainly_what_went_wrong() {
-        let scenario = Scenario::parse(
-            "duration = 0.1\n[[vehicles]]\nx = 0.0\ny = 0.0\nheading = 0.0\n\
-             [[vehicles]]\nx = 1.0\ny = 0.0\nheading = 3.14159\n",
-            "pair",
-            &deconflict_sim::Registry::laws(),
-        )
-        .unwrap();
-        let mut world = scenario.world().unwrap();
-        world.run(|_| Ok(())).unwrap();
-        let mut summary = RunSummary::of(&world, "pair");
+        let mut summary = colliding_pair();
         let text = summary_text(&summary, 1.0, 1, Path::new("out"), 0, "");
         assert!(text.contains("(1 pair, "), "{text}");
         let warning = text

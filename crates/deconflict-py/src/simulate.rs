@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use deconflict_sim::{Recording, RunSummary, Scenario};
-use numpy::{IntoPyArray, PyArray2, PyArrayMethods};
+use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
@@ -71,42 +71,47 @@ pub fn simulate<'py>(
             .into_pyarray(py),
     )?;
     // (m, n): one row per recorded instant, one column per vehicle in id order.
-    let matrix = |column: fn(&deconflict_sim::VehicleSeries) -> &Vec<f64>| {
-        let mut flat = vec![0.0; m * n];
-        for (j, s) in series.iter().enumerate() {
-            for (i, v) in column(s).iter().enumerate() {
-                flat[i * n + j] = *v;
-            }
-        }
-        flat
-    };
-    let flags = |column: fn(&deconflict_sim::VehicleSeries) -> &Vec<bool>| {
-        let mut flat = vec![false; m * n];
-        for (j, s) in series.iter().enumerate() {
-            for (i, v) in column(s).iter().enumerate() {
-                flat[i * n + j] = *v;
-            }
-        }
-        flat
-    };
-    let shaped = |flat: Vec<f64>| -> PyResult<Bound<'py, PyArray2<f64>>> {
-        flat.into_pyarray(py).reshape([m, n]).map_err(py_err)
-    };
-    out.set_item("x", shaped(matrix(|s| &s.x))?)?;
-    out.set_item("y", shaped(matrix(|s| &s.y))?)?;
-    out.set_item("heading", shaped(matrix(|s| &s.heading))?)?;
-    out.set_item("u", shaped(matrix(|s| &s.u))?)?;
-    out.set_item("u_desired", shaped(matrix(|s| &s.u_desired))?)?;
-    out.set_item("gamma_plus", shaped(matrix(|s| &s.gamma_plus))?)?;
-    out.set_item("gamma_minus", shaped(matrix(|s| &s.gamma_minus))?)?;
-    for (key, flat) in [
-        ("in_conflict", flags(|s| &s.in_conflict)),
-        ("follows_desired", flags(|s| &s.follows_desired)),
-    ] {
+    let floats = [
+        ("x", columns(&series, m, |s| &s.x)),
+        ("y", columns(&series, m, |s| &s.y)),
+        ("heading", columns(&series, m, |s| &s.heading)),
+        ("u", columns(&series, m, |s| &s.u)),
+        ("u_desired", columns(&series, m, |s| &s.u_desired)),
+        ("gamma_plus", columns(&series, m, |s| &s.gamma_plus)),
+        ("gamma_minus", columns(&series, m, |s| &s.gamma_minus)),
+    ];
+    for (key, flat) in floats {
+        out.set_item(key, flat.into_pyarray(py).reshape([m, n]).map_err(py_err)?)?;
+    }
+    let flags = [
+        ("in_conflict", columns(&series, m, |s| &s.in_conflict)),
+        (
+            "follows_desired",
+            columns(&series, m, |s| &s.follows_desired),
+        ),
+    ];
+    for (key, flat) in flags {
         out.set_item(key, flat.into_pyarray(py).reshape([m, n]).map_err(py_err)?)?;
     }
     out.set_item("metrics_json", metrics)?;
     Ok(out)
+}
+
+/// One series of every vehicle as an (m, n) row-major matrix: row i is instant i, column j
+/// vehicle j.
+fn columns<T: Copy + Default>(
+    series: &[deconflict_sim::VehicleSeries],
+    m: usize,
+    column: fn(&deconflict_sim::VehicleSeries) -> &Vec<T>,
+) -> Vec<T> {
+    let n = series.len();
+    let mut flat = vec![T::default(); m * n];
+    for (j, s) in series.iter().enumerate() {
+        for (i, v) in column(s).iter().enumerate() {
+            flat[i * n + j] = *v;
+        }
+    }
+    flat
 }
 
 /// A scenario (or campaign) file's content as a dict, to edit and pass to `simulate`.

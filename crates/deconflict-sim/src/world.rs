@@ -243,6 +243,8 @@ struct ClosePair {
     i: u32,
     j: u32,
     d_sep: f64,
+    /// Inside its separation at the start of the step.
+    inside: bool,
 }
 
 impl Worker {
@@ -463,6 +465,7 @@ impl PairScan {
                     i: self.i as u32,
                     j,
                     d_sep,
+                    inside,
                 });
             }
         }
@@ -799,8 +802,11 @@ impl World {
             let straight = (r + w * tau).length() - 0.5 * curvature * dt * dt;
             // Outside d_sep a pair matters if it can dip inside or below the minimum so far;
             // inside (a collision already counted) only if it can go below the minimum.
-            let inside = r.length_squared() < c.d_sep * c.d_sep;
-            let limit = if inside { so_far } else { c.d_sep.max(so_far) };
+            let limit = if c.inside {
+                so_far
+            } else {
+                c.d_sep.max(so_far)
+            };
             if straight >= limit {
                 return None;
             }
@@ -828,9 +834,7 @@ impl World {
             if best.is_none_or(|b| (key.0, key.1, key.2) < (b.0, b.2, b.3)) {
                 best = Some((distance, offset, key.1, key.2));
             }
-            let (a, b) = (&self.states[c.i as usize], &self.states[c.j as usize]);
-            let outside_at_start = (b.position - a.position).length_squared() >= c.d_sep * c.d_sep;
-            if distance < c.d_sep && outside_at_start {
+            if distance < c.d_sep && !c.inside {
                 self.dips.push((c.i, c.j));
             }
         }
