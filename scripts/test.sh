@@ -34,17 +34,19 @@ export PATH="$(dirname "$python"):$PATH"
 "$python" -m pip install --quiet --disable-pip-version-check --no-build-isolation \
     ./crates/deconflict-py
 cargo build --release -p deconflict-cli
-(cd crates/deconflict-py && "$python" -m pytest -q tests)
+target_dir="$(cd "${CARGO_TARGET_DIR:-target}" && pwd)"
+release_bin="$target_dir/release/deconflict"
+(cd crates/deconflict-py && DECONFLICT_BIN="$release_bin" "$python" -m pytest -q tests)
 
 # ---- Browser tests of replay.html (tests/browser/, headless Chromium) --------------------
 # Debian's chromium (never a browser download) and the lockfile's npm packages; the tests
-# themselves take well under a minute. The binary is the debug build `cargo test` made.
+# themselves take well under a minute. The binary is the release build of the Python stage
+# (one build profile fewer on disk than a debug build would add).
 if [ ! -x /usr/bin/chromium ]; then
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
 fi
-cargo build -p deconflict-cli
-(cd tests/browser && npm ci --no-audit --no-fund && npm test)
+(cd tests/browser && npm ci --no-audit --no-fund && DECONFLICT="$release_bin" npm test)
 # ---- end of the browser tests ------------------------------------------------------------
 
 # --- The CLI's optional `mcap` feature (issue 14) -----------------------------------------------
@@ -54,7 +56,7 @@ cargo clippy -p deconflict-cli --features mcap --all-targets -- -D warnings
 cargo test -p deconflict-cli --features mcap
 nomcap="$(mktemp -d)"
 trap 'rm -rf "$nomcap"' EXIT
-if cargo run -q -p deconflict-cli -- run scenarios/head_on.toml \
+if "$release_bin" run scenarios/head_on.toml \
     --out "$nomcap/out" --mcap "$nomcap/run.mcap" >"$nomcap/log" 2>&1; then
     echo "run --mcap succeeded without the mcap feature" >&2; exit 1
 fi
