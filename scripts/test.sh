@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TERM_COLOR="${CARGO_TERM_COLOR:-never}"
 
-rustup component add rustfmt clippy >/dev/null 2>&1 || true
+bash scripts/install-test-deps.sh
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace
@@ -19,18 +19,13 @@ if grep -rlE '\[<code>[^<]*</code>\]' "$doc_dir"/deconflict*/; then
     exit 1
 fi
 
-# --- Python package (issue 13): a virtual environment with maturin, numpy, pandas and pytest
-# from PyPI; the package built and installed as a user would (`pip install
-# ./crates/deconflict-py`, here without build isolation since maturin is already in the
-# environment); its tests compare against the release `deconflict` command.
+# --- Python package (issue 13): built and installed in the venv of install-test-deps.sh as a
+# user would (`pip install ./crates/deconflict-py`, here without build isolation since maturin
+# is already in the environment); its tests compare against the release `deconflict` command.
 venv="${DECONFLICT_VENV:-target/py-venv}"
-if [ ! -x "$venv/bin/python" ]; then
-    python3 -m venv "$venv"
-fi
 python="$(cd "$venv" && pwd)/bin/python"
 # maturin's build hook runs the `maturin` of the environment: put its bin first on PATH.
 export PATH="$(dirname "$python"):$PATH"
-"$python" -m pip install --quiet --disable-pip-version-check "maturin>=1.5,<2" numpy pandas pytest
 "$python" -m pip install --quiet --disable-pip-version-check --no-build-isolation \
     ./crates/deconflict-py
 cargo build --release -p deconflict-cli
@@ -39,13 +34,9 @@ release_bin="$target_dir/release/deconflict"
 (cd crates/deconflict-py && DECONFLICT_BIN="$release_bin" "$python" -m pytest -q tests)
 
 # ---- Browser tests of replay.html (tests/browser/, headless Chromium) --------------------
-# Debian's chromium (never a browser download) and the lockfile's npm packages; the tests
+# Debian's chromium (from install-test-deps.sh) and the lockfile's npm packages; the tests
 # themselves take well under a minute. The binary is the release build of the Python stage
 # (one build profile fewer on disk than a debug build would add).
-if [ ! -x /usr/bin/chromium ]; then
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
-fi
 (cd tests/browser && npm ci --no-audit --no-fund && DECONFLICT="$release_bin" npm test)
 # ---- end of the browser tests ------------------------------------------------------------
 
