@@ -11,7 +11,9 @@ use crate::geometry::Vec2;
 use crate::law::{control_function, Piece};
 use crate::live::{cone as live_cone, exits_left, pair_sense_left, widened, Exit, Live};
 use crate::params::Params;
-use crate::pseudo_angle::{pseudo_angle_gammas, push_cone, tagged, unite, Cones, PseudoArc};
+use crate::pseudo_angle::{
+    may_have_cone, pseudo_angle_gammas, push_candidate_cone, tagged, unite, Cones, PseudoArc,
+};
 use crate::sensing::{Sensed, Sensing};
 use crate::state::VehicleState;
 use crate::union::{exit_gammas, gammas_of_arcs, Gammas, Situation, TaggedArc, UnitedArc};
@@ -60,6 +62,8 @@ pub struct Controller {
     united: Vec<PseudoArc>,
     keys: Vec<u128>,
     outside: Vec<u32>,
+    /// Indices of the neighbours that may have a cone (scratch of `push_all`).
+    candidates: Vec<usize>,
     /// Cones of the last call under `params.live` (empty for the paper's law).
     live_arcs: Vec<TaggedArc>,
     live_widened: Vec<TaggedArc>,
@@ -82,6 +86,7 @@ impl Controller {
             united: Vec::new(),
             keys: Vec::new(),
             outside: Vec::new(),
+            candidates: Vec::new(),
             live_arcs: Vec::new(),
             live_widened: Vec::new(),
             live_united: Vec::new(),
@@ -133,6 +138,13 @@ impl Controller {
 
     /// Pushes the cones of `sensed`, the first of which has index `first_index` in the
     /// caller's list; returns how many are closer than their d_sep.
+    ///
+    /// Two passes without data-dependent branches: the first checks every neighbour and
+    /// packs the indices of those that can have a cone (about half on fresh geometry) into
+    /// `candidates`, advancing by a flag; the second builds their arcs. Whether a neighbour
+    /// has a cone is a coin flip that a branch predictor cannot learn, so the first pass
+    /// turns it into a store instead of a jump, and the second pass's work is spent only on
+    /// neighbours with arcs. Same arcs, in the same order, as one branching pass.
     #[inline]
     fn push_all(
         &mut self,
@@ -141,9 +153,11 @@ impl Controller {
         sensed: &[Sensed],
         first_index: usize,
     ) -> Result<usize, Error> {
-        let mut separation_violations = 0;
+        if self.candidates.len() < sensed.len() {
+            self.candidates.resize(sensed.len(), 0);
+        }
+        let mut count = 0;
         for (k, n) in sensed.iter().enumerate() {
-            let index = first_index + k;
             // One cheap test for the common case (a NaN or ∞ anywhere makes the sum NaN);
             // the named error only on the slow path.
             let sum = (n.position.x + n.position.y) + (n.heading + n.speed) + n.d_sep;
@@ -156,10 +170,20 @@ impl Controller {
                 & (n.speed <= max)
                 & (n.d_sep <= max);
             if !plausible {
-                check_sensed(n).map_err(|e| e.for_neighbour(index))?;
+                check_sensed(n).map_err(|e| e.for_neighbour(first_index + k))?;
             }
-            separation_violations +=
-                usize::from(push_cone(own, own_dir, n, index, &mut self.cones));
+            self.candidates[count] = k;
+            count += usize::from(may_have_cone(own, n));
+        }
+        let mut separation_violations = 0;
+        for &k in &self.candidates[..count] {
+            separation_violations += usize::from(push_candidate_cone(
+                own,
+                own_dir,
+                &sensed[k],
+                first_index + k,
+                &mut self.cones,
+            ));
         }
         Ok(separation_violations)
     }
@@ -168,9 +192,7 @@ impl Controller {
     /// sizes depend only on the largest k seen, not on the geometry of each call.
     fn reserve(&mut self, k: usize) {
         let arcs = 4 * k;
-        self.cones
-            .arcs
-            .reserve(arcs.saturating_sub(self.cones.arcs.len()));
+        self.cones.reserve(arcs);
         self.united.reserve(arcs.saturating_sub(self.united.len()));
         self.keys.reserve(arcs.saturating_sub(self.keys.len()));
         self.outside
@@ -347,7 +369,7 @@ impl Controller {
     /// absolute headings (computed on demand from the hot path's edge vectors).
     pub fn cones(&self) -> impl Iterator<Item = TaggedArc> + '_ {
         self.cones
-            .arcs
+            .arcs()
             .iter()
             .map(|a| tagged(a, self.own_heading))
             .chain(self.live_arcs.iter().copied())
@@ -365,7 +387,7 @@ impl Controller {
             return united;
         }
         let (mut keys, mut arcs) = (Vec::new(), Vec::new());
-        unite(&self.cones.arcs, &mut keys, &mut arcs);
+        unite(self.cones.arcs(), &mut keys, &mut arcs);
         arcs.iter().map(|a| a.united()).collect()
     }
 }

@@ -22,12 +22,27 @@
 //! the classification only matters far from width π (see `PseudoArc::new`).
 
 use core::f64::consts::{PI, TAU};
+use core::hint::select_unpredictable;
 
 use crate::cone::heading_cone;
 use crate::geometry::{HeadingArc, Vec2};
 use crate::sensing::Sensed;
 use crate::state::VehicleState;
 use crate::union::{Gammas, Situation, TaggedArc, Turn, UnitedArc, MERGE_TOLERANCE, TIE_TOLERANCE};
+
+/// `if c { a } else { b }` for floats, as an integer conditional move on their bits: x86-64
+/// has no conditional move between SSE registers, so a float select compiles to a branch,
+/// mispredicted half the time on coin-flip data. The bits are passed through unchanged.
+#[inline(always)]
+fn select_f64(c: bool, a: f64, b: f64) -> f64 {
+    f64::from_bits(select_unpredictable(c, a.to_bits(), b.to_bits()))
+}
+
+/// [`select_f64`] for both components.
+#[inline(always)]
+fn select_vec2(c: bool, a: Vec2, b: Vec2) -> Vec2 {
+    Vec2::new(select_f64(c, a.x, b.x), select_f64(c, a.y, b.y))
+}
 
 /// Pseudo-angle of a non-zero vector: monotone in its angle, [0, 4), P = k at k quarter
 /// turns (P(θ + π) = P(θ) + 2). Zero maps to 1.
@@ -37,12 +52,9 @@ use crate::union::{Gammas, Situation, TaggedArc, Turn, UnitedArc, MERGE_TOLERANC
 #[inline]
 pub(crate) fn pseudo_angle(v: Vec2) -> f64 {
     let s = v.x.abs() + v.y.abs();
-    let t = if s > 0.0 { v.x / s } else { 0.0 };
-    if v.y >= 0.0 {
-        1.0 - t
-    } else {
-        3.0 + t
-    }
+    // The division runs either way (0/0 at zero is discarded): a select, not a branch.
+    let t = select_f64(s > 0.0, v.x / s, 0.0);
+    select_f64(v.y >= 0.0, 1.0 - t, 3.0 + t)
 }
 
 /// Counter-clockwise angle of `v` from +x, in [0, 2π).
@@ -124,6 +136,30 @@ impl PseudoArc {
         })
     }
 
+    /// [`PseudoArc::new`] without branches: the arc, and whether it exists (`false` where
+    /// `new` gives `None`). The same comparisons and the same bits; for the cone pass, where
+    /// which case applies is a coin flip per neighbour.
+    #[inline(always)]
+    fn new_branch_free(lo: Vec2, hi: Vec2, large: bool, neighbour: usize) -> (Self, bool) {
+        let start = pseudo_angle(lo);
+        let end = pseudo_angle(hi);
+        // Large: wrap when end ≤ start. Small: wrap when start − end > 1 (then end < start),
+        // drop when end ≤ start otherwise (a sliver inverted by rounding, or end = start).
+        let wrap = (large & (end <= start)) | (!large & (start - end > 1.0));
+        let exists = large | (end > start) | (start - end > 1.0);
+        let arc = PseudoArc {
+            start,
+            // end + 4 or end + 0 (end ≥ 0 is never −0, so + 0 keeps its bits): a float
+            // select, which LLVM would turn back into a branch, written as arithmetic.
+            end: end + 4.0 * f64::from(u8::from(wrap)),
+            lo,
+            hi,
+            start_source: neighbour,
+            end_source: neighbour,
+        };
+        (arc, exists)
+    }
+
     /// The arc in absolute radians (diagnostics).
     pub fn absolute(&self, own_heading: f64) -> HeadingArc {
         let lo = crate::geometry::wrap_to_tau(own_heading + ccw(self.lo));
@@ -159,9 +195,14 @@ impl PseudoArc {
 /// they are pushed: the smallest start, the largest end, the extremes among the arcs that
 /// contain the own heading, and whether any arc is (nearly) a full circle. Keeping these
 /// on the way in saves the union a scan over all arcs.
+///
+/// The arcs are the first `len` entries of `buf`, which only grows: the branch-free cone
+/// pass writes every candidate's arc at `len` and advances `len` by whether it exists, so
+/// `buf` keeps at least one spare entry beyond `len` (see [`Cones::reserve`]).
 #[derive(Clone, Debug)]
 pub(crate) struct Cones {
-    pub arcs: Vec<PseudoArc>,
+    buf: Vec<PseudoArc>,
+    len: usize,
     first: Extreme,
     last: Extreme,
     inner_lo: Extreme,
@@ -172,7 +213,8 @@ pub(crate) struct Cones {
 impl Default for Cones {
     fn default() -> Self {
         Cones {
-            arcs: Vec::new(),
+            buf: Vec::new(),
+            len: 0,
             first: Extreme::lowest_start(),
             last: Extreme::highest_end(),
             inner_lo: Extreme::lowest_start(),
@@ -182,9 +224,19 @@ impl Default for Cones {
     }
 }
 
+/// Filler for the spare entries of `Cones::buf` (never read as an arc).
+const SPARE: PseudoArc = PseudoArc {
+    start: 0.0,
+    end: 0.0,
+    lo: Vec2::ZERO,
+    hi: Vec2::ZERO,
+    start_source: 0,
+    end_source: 0,
+};
+
 impl Cones {
     pub fn clear(&mut self) {
-        self.arcs.clear();
+        self.len = 0;
         self.first = Extreme::lowest_start();
         self.last = Extreme::highest_end();
         self.inner_lo = Extreme::lowest_start();
@@ -192,16 +244,44 @@ impl Cones {
         self.near_full = false;
     }
 
+    /// The arcs pushed since the last `clear`, in push order.
+    #[inline]
+    pub fn arcs(&self) -> &[PseudoArc] {
+        &self.buf[..self.len]
+    }
+
+    /// Room for `additional` more arcs plus the spare entry, so that buffer sizes depend
+    /// only on the largest k seen.
+    pub fn reserve(&mut self, additional: usize) {
+        let needed = self.len + additional + 1;
+        if self.buf.len() < needed {
+            self.buf.resize(needed, SPARE);
+        }
+    }
+
     #[inline(always)]
     pub fn push(&mut self, a: PseudoArc) {
-        let i = self.arcs.len();
-        self.near_full |= a.end - a.start >= 4.0 - MERGE_TOLERANCE;
-        self.first.take_lower(a.start, i, true);
-        self.last.take_higher(a.end, i, true);
-        let contains = a.end > 4.0;
+        self.push_if(a, true);
+    }
+
+    /// Pushes `a` if `exists`, without a branch on `exists`: the arc is written at `len`
+    /// either way and `len` advances by one or zero; the running extremes take it only if
+    /// it exists.
+    #[inline(always)]
+    pub fn push_if(&mut self, a: PseudoArc, exists: bool) {
+        let i = self.len;
+        if i + 1 >= self.buf.len() {
+            // Not reached after `reserve` (kept for callers that push without it).
+            self.buf.resize(i + 2, SPARE);
+        }
+        self.near_full |= exists & (a.end - a.start >= 4.0 - MERGE_TOLERANCE);
+        self.first.take_lower(a.start, i, exists);
+        self.last.take_higher(a.end, i, exists);
+        let contains = exists & (a.end > 4.0);
         self.inner_lo.take_lower(a.start, i, contains);
         self.inner_hi.take_higher(a.end, i, contains);
-        self.arcs.push(a);
+        self.buf[i] = a;
+        self.len = i + usize::from(exists);
     }
 }
 
@@ -210,7 +290,11 @@ impl Cones {
 /// Equal speeds outside d_sep take the trigonometry-free path; every other case (unequal
 /// speeds, static obstacles, inside d_sep, a stopped own vehicle) goes through the radian
 /// reference [`heading_cone`] and converts its arcs.
-#[inline(always)]
+///
+/// The controller runs this as two branch-free passes ([`may_have_cone`], then
+/// [`push_candidate_cone`]); this branching form is kept as their reference, which the
+/// unit tests hold them to bit for bit.
+#[cfg(test)]
 pub(crate) fn push_cone(
     own: &VehicleState,
     own_dir: Vec2,
@@ -279,6 +363,79 @@ pub(crate) fn push_cone(
     push_reference_cone(own, other, index, arcs)
 }
 
+/// Whether `other` takes the trigonometry-free equal-speed path of [`push_cone`] (equal
+/// speeds, outside d_sep, magnitudes far from overflow); the same test, written with `&`.
+#[inline(always)]
+fn equal_speed_case(own: &VehicleState, other: &Sensed, dist_sq: f64, d_sq: f64) -> bool {
+    (own.speed == other.speed)
+        & (own.speed >= 1e-100)
+        & (dist_sq >= d_sq)
+        & (dist_sq <= 1e60)
+        & (other.d_sep >= 1e-60)
+}
+
+/// First half of the branch-free cone pass: `false` exactly when [`push_cone`] would
+/// return before pushing anything on the equal-speed path (no edge valid: about half the
+/// neighbours on fresh geometry). Everything else — a cone to build, or a case for the
+/// radian reference — is a candidate for [`push_candidate_cone`]. No branch: the caller
+/// packs candidates by advancing an index by this flag.
+#[inline(always)]
+pub(crate) fn may_have_cone(own: &VehicleState, other: &Sensed) -> bool {
+    let r = other.position - own.position;
+    let d = other.d_sep;
+    let dist_sq = r.length_squared();
+    let d_sq = d * d;
+    let q = mul_conj(r, other.velocity());
+    let tangent_sq = (dist_sq - d_sq).max(0.0);
+    let rejected = (q.x >= 0.0) & (q.x * q.x * tangent_sq >= q.y * q.y * d_sq);
+    !(equal_speed_case(own, other, dist_sq, d_sq) & rejected)
+}
+
+/// Second half of the branch-free cone pass: [`push_cone`] for a neighbour that
+/// [`may_have_cone`] kept, with the same floating-point operations in the same order (so
+/// the same arcs, bit for bit) and no data-dependent branch on the equal-speed path: the
+/// edge validity, the size class and whether the arc exists are selects, and the arc is
+/// pushed by [`Cones::push_if`]. Returns whether `other` is inside its d_sep.
+#[inline(always)]
+pub(crate) fn push_candidate_cone(
+    own: &VehicleState,
+    own_dir: Vec2,
+    other: &Sensed,
+    index: usize,
+    arcs: &mut Cones,
+) -> bool {
+    let r = other.position - own.position;
+    let d = other.d_sep;
+    let dist_sq = r.length_squared();
+    let d_sq = d * d;
+    if !equal_speed_case(own, other, dist_sq, d_sq) {
+        return push_reference_cone(own, other, index, arcs);
+    }
+    let e_j = other.velocity();
+    let q = mul_conj(r, e_j);
+    let tangent_sq = (dist_sq - d_sq).max(0.0);
+    let tangent = tangent_sq.sqrt();
+    let (along, across) = (q.x * tangent, q.y * d);
+    let valid_up = along - across < 0.0;
+    let valid_um = along + across < 0.0;
+    let w = -mul_conj(mul(r, q), own_dir);
+    let (a, b) = (dist_sq - 2.0 * d_sq, 2.0 * tangent * d);
+    let (wa, wb) = (w * a, w * b);
+    let at_psi_j = mul_conj(e_j, own_dir);
+    let hi = select_vec2(valid_up, Vec2::new(wa.x - wb.y, wa.y + wb.x), at_psi_j);
+    let lo = select_vec2(valid_um, Vec2::new(wa.x + wb.y, wa.y - wb.x), at_psi_j);
+    // The size class of `push_cone`, each case evaluated and the right one selected.
+    let large_both = d >= tangent;
+    let large_up = q.y * tangent + q.x * d <= 0.0;
+    let large_um = q.y * tangent - q.x * d >= 0.0;
+    let large = (valid_up & valid_um & large_both)
+        | (valid_up & !valid_um & large_up)
+        | (!valid_up & large_um);
+    let (arc, exists) = PseudoArc::new_branch_free(lo, hi, large, index);
+    arcs.push_if(arc, exists);
+    false
+}
+
 /// The cases `push_cone` leaves to the radian reference, out of line so that the common
 /// case inlines into the caller's loop without this path's stack frame.
 #[cold]
@@ -337,7 +494,7 @@ pub(crate) fn pseudo_angle_gammas(
     outside: &mut Vec<u32>,
 ) -> Gammas {
     arcs.clear();
-    let all = &cones.arcs[..];
+    let all = cones.arcs();
     if all.is_empty() {
         return Gammas {
             gamma_plus: PI,
@@ -386,18 +543,16 @@ impl Extreme {
 
     #[inline(always)]
     fn take_lower(&mut self, value: f64, index: usize, eligible: bool) {
-        if eligible & (value < self.value) {
-            self.index = index;
-            self.value = value;
-        }
+        let take = eligible & (value < self.value);
+        self.index = select_unpredictable(take, index, self.index);
+        self.value = select_f64(take, value, self.value);
     }
 
     #[inline(always)]
     fn take_higher(&mut self, value: f64, index: usize, eligible: bool) {
-        if eligible & (value > self.value) {
-            self.index = index;
-            self.value = value;
-        }
+        let take = eligible & (value > self.value);
+        self.index = select_unpredictable(take, index, self.index);
+        self.value = select_f64(take, value, self.value);
     }
 }
 
@@ -647,6 +802,92 @@ mod tests {
             }
             out
         })
+    }
+
+    /// A sensed neighbour: (distance, bearing, heading, speed, d_sep), weighted toward the
+    /// boundaries of the cone pass's cases (tangent cones, d_sep, unequal speeds, stopped).
+    fn neighbour() -> impl Strategy<Value = (f64, f64, f64, f64, f64)> {
+        (
+            prop_oneof![
+                2 => 2.0..2.000_001f64,
+                3 => 2.0..12.0f64,
+                1 => 0.0..2.0f64,
+                1 => Just(2.0f64),
+            ],
+            0.0..TAU,
+            -10.0..10.0f64,
+            prop_oneof![6 => Just(1.0f64), 1 => 0.0..2.0f64, 1 => Just(0.0f64)],
+            prop_oneof![6 => Just(2.0f64), 1 => 0.5..4.0f64],
+        )
+    }
+
+    fn sensed(raw: &[(f64, f64, f64, f64, f64)]) -> Vec<Sensed> {
+        raw.iter()
+            .map(|&(r, b, h, v, d)| {
+                let s = VehicleState::at(r * b.cos(), r * b.sin())
+                    .with_heading(h)
+                    .with_speed(v);
+                Sensed::new(&s, d)
+            })
+            .collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig {
+            cases: 4096,
+            failure_persistence: None,
+            rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha,
+            ..ProptestConfig::default()
+        })]
+
+        /// The branch-free two-pass cone pass (`may_have_cone`, `push_candidate_cone`)
+        /// pushes the same arcs as the branching `push_cone`, bit for bit and in the same
+        /// order, with the same running extremes and separation count.
+        #[test]
+        fn branch_free_cone_pass_equals_the_branching_one(
+            heading in -10.0..10.0f64,
+            own_speed in prop_oneof![6 => Just(1.0f64), 1 => 0.0..2.0f64],
+            raw in prop::collection::vec(neighbour(), 0..24),
+        ) {
+            let own = VehicleState::at(0.0, 0.0).with_heading(heading).with_speed(own_speed);
+            let own_dir = Vec2::from_angle(heading);
+            let others = sensed(&raw);
+            let (mut branching, mut branch_free) = (Cones::default(), Cones::default());
+            branch_free.reserve(4 * others.len());
+            let (mut inside_a, mut inside_b) = (0, 0);
+            for (i, n) in others.iter().enumerate() {
+                inside_a += usize::from(push_cone(&own, own_dir, n, i, &mut branching));
+            }
+            for (i, n) in others.iter().enumerate() {
+                if may_have_cone(&own, n) {
+                    inside_b += usize::from(push_candidate_cone(&own, own_dir, n, i, &mut branch_free));
+                } else {
+                    // Dropped by the first pass: `push_cone` pushes nothing for it either.
+                    let mut alone = Cones::default();
+                    prop_assert!(!push_cone(&own, own_dir, n, i, &mut alone));
+                    prop_assert!(alone.arcs().is_empty());
+                }
+            }
+            prop_assert_eq!(inside_a, inside_b);
+            let bits = |c: &Cones| {
+                c.arcs()
+                    .iter()
+                    .map(|a| {
+                        (
+                            [a.start, a.end, a.lo.x, a.lo.y, a.hi.x, a.hi.y].map(f64::to_bits),
+                            a.start_source,
+                            a.end_source,
+                        )
+                    })
+                    .collect::<Vec<_>>()
+            };
+            prop_assert_eq!(bits(&branching), bits(&branch_free));
+            let extremes = |c: &Cones| {
+                [c.first, c.last, c.inner_lo, c.inner_hi].map(|e| (e.value.to_bits(), e.index))
+            };
+            prop_assert_eq!(extremes(&branching), extremes(&branch_free));
+            prop_assert_eq!(branching.near_full, branch_free.near_full);
+        }
     }
 
     proptest! {
