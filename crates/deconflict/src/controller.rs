@@ -11,9 +11,7 @@ use crate::geometry::Vec2;
 use crate::law::{control_function, Piece};
 use crate::live::{cone as live_cone, exits_left, pair_sense_left, widened, Exit, Live};
 use crate::params::Params;
-use crate::pseudo_angle::{
-    may_have_cone, pseudo_angle_gammas, push_candidate_cone, tagged, unite, Cones, PseudoArc,
-};
+use crate::pseudo_angle::{cone_pass, pseudo_angle_gammas, tagged, unite, Cones, PseudoArc};
 use crate::sensing::{Sensed, Sensing};
 use crate::state::VehicleState;
 use crate::union::{exit_gammas, gammas_of_arcs, Gammas, Situation, TaggedArc, UnitedArc};
@@ -153,39 +151,15 @@ impl Controller {
         sensed: &[Sensed],
         first_index: usize,
     ) -> Result<usize, Error> {
-        if self.candidates.len() < sensed.len() {
-            self.candidates.resize(sensed.len(), 0);
-        }
-        let mut count = 0;
-        for (k, n) in sensed.iter().enumerate() {
-            // One cheap test for the common case (a NaN or ∞ anywhere makes the sum NaN);
-            // the named error only on the slow path.
-            let sum = (n.position.x + n.position.y) + (n.heading + n.speed) + n.d_sep;
-            let max = crate::state::MAX_MAGNITUDE;
-            let plausible = (sum * 0.0 == 0.0)
-                & (n.speed >= 0.0)
-                & (n.d_sep > 0.0)
-                & (n.position.x.abs() <= max)
-                & (n.position.y.abs() <= max)
-                & (n.speed <= max)
-                & (n.d_sep <= max);
-            if !plausible {
-                check_sensed(n).map_err(|e| e.for_neighbour(first_index + k))?;
-            }
-            self.candidates[count] = k;
-            count += usize::from(may_have_cone(own, n));
-        }
-        let mut separation_violations = 0;
-        for &k in &self.candidates[..count] {
-            separation_violations += usize::from(push_candidate_cone(
-                own,
-                own_dir,
-                &sensed[k],
-                first_index + k,
-                &mut self.cones,
-            ));
-        }
-        Ok(separation_violations)
+        cone_pass(
+            &mut self.cones,
+            &mut self.candidates,
+            own,
+            own_dir,
+            sensed,
+            first_index,
+            &mut |k| check_sensed(&sensed[k]).map_err(|e| e.for_neighbour(first_index + k)),
+        )
     }
 
     /// Room for the most arcs k neighbours can give (4 each, see `Cone`), so that buffer

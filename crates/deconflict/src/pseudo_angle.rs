@@ -267,21 +267,17 @@ impl Cones {
     /// Pushes `a` if `exists`, without a branch on `exists`: the arc is written at `len`
     /// either way and `len` advances by one or zero; the running extremes take it only if
     /// it exists.
+    #[cfg_attr(not(test), allow(dead_code))]
     #[inline(always)]
     pub fn push_if(&mut self, a: PseudoArc, exists: bool) {
         let i = self.len;
         if i + 1 >= self.buf.len() {
-            // Not reached after `reserve` (kept for callers that push without it).
             self.buf.resize(i + 2, SPARE);
         }
-        self.near_full |= exists & (a.end - a.start >= 4.0 - MERGE_TOLERANCE);
-        self.first.take_lower(a.start, i, exists);
-        self.last.take_higher(a.end, i, exists);
-        let contains = exists & (a.end > 4.0);
-        self.inner_lo.take_lower(a.start, i, contains);
-        self.inner_hi.take_higher(a.end, i, contains);
+        let mut acc = Running::of(self);
+        acc.take(a, exists);
+        acc.store(self);
         self.buf[i] = a;
-        self.len = i + usize::from(exists);
     }
 }
 
@@ -363,6 +359,46 @@ pub(crate) fn push_cone(
     push_reference_cone(own, other, index, arcs)
 }
 
+/// The whole cone pass of one run of sensed vehicles, in two passes without
+/// data-dependent branches: the first checks every neighbour (`check` names the error of
+/// any implausible one; see `Controller::push_all`) and packs the indices of those that
+/// may have a cone into `candidates`, advancing by a flag; the second builds their arcs
+/// ([`Cones::push_candidates`]). Returns how many are inside their d_sep.
+#[inline(always)]
+pub(crate) fn cone_pass<E>(
+    cones: &mut Cones,
+    candidates: &mut Vec<usize>,
+    own: &VehicleState,
+    own_dir: Vec2,
+    sensed: &[Sensed],
+    first_index: usize,
+    check: &mut dyn FnMut(usize) -> Result<(), E>,
+) -> Result<usize, E> {
+    if candidates.len() < sensed.len() {
+        candidates.resize(sensed.len(), 0);
+    }
+    let mut count = 0;
+    for (k, n) in sensed.iter().enumerate() {
+        // One cheap test for the common case (a NaN or ∞ anywhere makes the sum NaN);
+        // the named error only on the slow path.
+        let sum = (n.position.x + n.position.y) + (n.heading + n.speed) + n.d_sep;
+        let max = crate::state::MAX_MAGNITUDE;
+        let plausible = (sum * 0.0 == 0.0)
+            & (n.speed >= 0.0)
+            & (n.d_sep > 0.0)
+            & (n.position.x.abs() <= max)
+            & (n.position.y.abs() <= max)
+            & (n.speed <= max)
+            & (n.d_sep <= max);
+        if !plausible {
+            check(k)?;
+        }
+        candidates[count] = k;
+        count += usize::from(may_have_cone(own, n));
+    }
+    Ok(cones.push_candidates(own, own_dir, sensed, &candidates[..count], first_index))
+}
+
 /// Whether `other` takes the trigonometry-free equal-speed path of [`push_cone`] (equal
 /// speeds, outside d_sep, magnitudes far from overflow); the same test, written with `&`.
 #[inline(always)]
@@ -391,26 +427,21 @@ pub(crate) fn may_have_cone(own: &VehicleState, other: &Sensed) -> bool {
     !(equal_speed_case(own, other, dist_sq, d_sq) & rejected)
 }
 
-/// Second half of the branch-free cone pass: [`push_cone`] for a neighbour that
-/// [`may_have_cone`] kept, with the same floating-point operations in the same order (so
-/// the same arcs, bit for bit) and no data-dependent branch on the equal-speed path: the
-/// edge validity, the size class and whether the arc exists are selects, and the arc is
-/// pushed by [`Cones::push_if`]. Returns whether `other` is inside its d_sep.
+/// Second half of the branch-free cone pass, for one neighbour in the equal-speed case:
+/// the arc [`push_cone`] would push, with the same floating-point operations in the same
+/// order (so the same bits), and whether it exists. No data-dependent branch: the edge
+/// validity, the size class and the existence are selects.
 #[inline(always)]
-pub(crate) fn push_candidate_cone(
+fn equal_speed_arc(
     own: &VehicleState,
     own_dir: Vec2,
     other: &Sensed,
     index: usize,
-    arcs: &mut Cones,
-) -> bool {
+) -> (PseudoArc, bool) {
     let r = other.position - own.position;
     let d = other.d_sep;
     let dist_sq = r.length_squared();
     let d_sq = d * d;
-    if !equal_speed_case(own, other, dist_sq, d_sq) {
-        return push_reference_cone(own, other, index, arcs);
-    }
     let e_j = other.velocity();
     let q = mul_conj(r, e_j);
     let tangent_sq = (dist_sq - d_sq).max(0.0);
@@ -431,9 +462,110 @@ pub(crate) fn push_candidate_cone(
     let large = (valid_up & valid_um & large_both)
         | (valid_up & !valid_um & large_up)
         | (!valid_up & large_um);
-    let (arc, exists) = PseudoArc::new_branch_free(lo, hi, large, index);
-    arcs.push_if(arc, exists);
-    false
+    PseudoArc::new_branch_free(lo, hi, large, index)
+}
+
+/// [`push_cone`] for one neighbour that [`may_have_cone`] kept, without data-dependent
+/// branches on the equal-speed path (see [`Cones::push_candidates`] for the loop the
+/// controller runs). Returns whether `other` is inside its d_sep.
+#[cfg(test)]
+pub(crate) fn push_candidate_cone(
+    own: &VehicleState,
+    own_dir: Vec2,
+    other: &Sensed,
+    index: usize,
+    arcs: &mut Cones,
+) -> bool {
+    arcs.push_candidates(own, own_dir, core::slice::from_ref(other), &[0], index) != 0
+}
+
+impl Cones {
+    /// Second half of the branch-free cone pass: pushes the arcs of `sensed[k]` for each
+    /// `k` in `candidates` (the neighbours [`may_have_cone`] kept, in list order), whose
+    /// index in the caller's list is `first_index + k`; returns how many are inside their
+    /// d_sep. The same arcs, in the same order, as [`push_cone`] on each candidate: the
+    /// equal-speed case through [`equal_speed_arc`] (no data-dependent branch), every
+    /// other case through the radian reference. The running extremes stay in registers
+    /// for the loop.
+    #[inline(always)]
+    pub fn push_candidates(
+        &mut self,
+        own: &VehicleState,
+        own_dir: Vec2,
+        sensed: &[Sensed],
+        candidates: &[usize],
+        first_index: usize,
+    ) -> usize {
+        self.reserve(candidates.len());
+        let mut inside = 0;
+        let mut acc = Running::of(self);
+        for &k in candidates {
+            let n = &sensed[k];
+            let r = n.position - own.position;
+            let d_sq = n.d_sep * n.d_sep;
+            if equal_speed_case(own, n, r.length_squared(), d_sq) {
+                let (arc, exists) = equal_speed_arc(own, own_dir, n, first_index + k);
+                let i = acc.len;
+                acc.take(arc, exists);
+                self.buf[i] = arc;
+            } else {
+                acc.store(self);
+                inside += usize::from(push_reference_cone(own, n, first_index + k, self));
+                self.reserve(candidates.len());
+                acc = Running::of(self);
+            }
+        }
+        acc.store(self);
+        inside
+    }
+}
+
+/// The running extremes of [`Cones`] held in locals for a loop.
+#[derive(Clone, Copy)]
+struct Running {
+    len: usize,
+    first: Extreme,
+    last: Extreme,
+    inner_lo: Extreme,
+    inner_hi: Extreme,
+    near_full: bool,
+}
+
+impl Running {
+    #[inline(always)]
+    fn of(c: &Cones) -> Self {
+        Running {
+            len: c.len,
+            first: c.first,
+            last: c.last,
+            inner_lo: c.inner_lo,
+            inner_hi: c.inner_hi,
+            near_full: c.near_full,
+        }
+    }
+
+    #[inline(always)]
+    fn store(self, c: &mut Cones) {
+        c.len = self.len;
+        c.first = self.first;
+        c.last = self.last;
+        c.inner_lo = self.inner_lo;
+        c.inner_hi = self.inner_hi;
+        c.near_full = self.near_full;
+    }
+
+    /// What [`Cones::push_if`] does to the extremes and the length.
+    #[inline(always)]
+    fn take(&mut self, a: PseudoArc, exists: bool) {
+        let i = self.len;
+        self.near_full |= exists & (a.end - a.start >= 4.0 - MERGE_TOLERANCE);
+        self.first.take_lower(a.start, i, exists);
+        self.last.take_higher(a.end, i, exists);
+        let contains = exists & (a.end > 4.0);
+        self.inner_lo.take_lower(a.start, i, contains);
+        self.inner_hi.take_higher(a.end, i, contains);
+        self.len = i + usize::from(exists);
+    }
 }
 
 /// The cases `push_cone` leaves to the radian reference, out of line so that the common
@@ -592,15 +724,16 @@ fn exit_gammas(
         // the gap beyond the right exit at the largest end.
         let mut beyond_left = Extreme::lowest_start();
         let mut beyond_right = Extreme::highest_end();
+        // Without branches on whether an arc touches (a coin flip): each index is written
+        // back at `kept`, which advances only for the arcs left outside.
         let mut kept = 0;
         for k in 0..outside.len() {
             let i = outside[k] as usize;
-            if !absorb(&mut lo, &mut hi, i) {
-                outside[kept] = i as u32;
-                kept += 1;
-                beyond_left.take_lower(cones[i].start, i, true);
-                beyond_right.take_higher(cones[i].end, i, true);
-            }
+            let out = !absorb(&mut lo, &mut hi, i);
+            outside[kept] = i as u32;
+            kept += usize::from(out);
+            beyond_left.take_lower(cones[i].start, i, out);
+            beyond_right.take_higher(cones[i].end, i, out);
         }
         outside.truncate(kept);
         let full_circle = hi.value - lo.value >= 4.0 - MERGE_TOLERANCE;
