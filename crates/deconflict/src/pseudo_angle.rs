@@ -267,7 +267,6 @@ impl Cones {
     /// Pushes `a` if `exists`, without a branch on `exists`: the arc is written at `len`
     /// either way and `len` advances by one or zero; the running extremes take it only if
     /// it exists.
-    #[cfg_attr(not(test), allow(dead_code))]
     #[inline(always)]
     pub fn push_if(&mut self, a: PseudoArc, exists: bool) {
         let i = self.len;
