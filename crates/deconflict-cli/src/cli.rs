@@ -175,6 +175,9 @@ pub struct RunArgs {
     pub sensing_range: Option<f64>,
 
     #[command(flatten)]
+    pub sensing: SensingArgs,
+
+    #[command(flatten)]
     pub threads: ThreadArgs,
 
     /// Write every K-th instant to trajectory.csv (metrics use every instant)
@@ -199,6 +202,67 @@ pub struct RunArgs {
     /// --record-every-th instant (needs a build with `--features mcap`)
     #[arg(long, value_name = "FILE")]
     pub mcap: Option<PathBuf>,
+}
+
+/// Imperfect sensing as flags of `run`: the keys of a scenario's `[sensing]` table, each
+/// overriding the scenario's (all off by default; `deconflict help scenario`). Values are
+/// checked by the simulator, whose errors name the flag and the value.
+#[derive(Debug, Args)]
+pub struct SensingArgs {
+    /// σ of the noise on each coordinate of a sensed neighbour's position, units
+    #[arg(long, value_name = "UNITS", allow_negative_numbers = true)]
+    pub position_noise: Option<f64>,
+
+    /// σ of the noise on a sensed neighbour's heading, rad
+    #[arg(long, value_name = "RAD", allow_negative_numbers = true)]
+    pub heading_noise: Option<f64>,
+
+    /// σ of the noise on a sensed neighbour's speed, units/s
+    #[arg(long, value_name = "UNITS_PER_S", allow_negative_numbers = true)]
+    pub speed_noise: Option<f64>,
+
+    /// Latency: vehicles sense the others' states K steps old
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    pub latency_steps: Option<i64>,
+
+    /// Probability that a neighbour is missing from a picture (per observer, neighbour and
+    /// refresh)
+    #[arg(long, value_name = "P", allow_negative_numbers = true)]
+    pub dropout: Option<f64>,
+
+    /// The sensed picture refreshes every P steps and is held in between
+    #[arg(long, value_name = "P", allow_negative_numbers = true)]
+    pub period_steps: Option<i64>,
+
+    /// σ of the navigation error on each coordinate of a vehicle's own position, units
+    #[arg(long, value_name = "UNITS", allow_negative_numbers = true)]
+    pub own_position_noise: Option<f64>,
+
+    /// σ of the navigation error on a vehicle's own heading, rad
+    #[arg(long, value_name = "RAD", allow_negative_numbers = true)]
+    pub own_heading_noise: Option<f64>,
+
+    /// Correlation time of the navigation error, s (0: independent every step)
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub own_noise_correlation_time: Option<f64>,
+}
+
+impl SensingArgs {
+    /// The flags as a `[sensing]` table (keys not given stay the scenario's).
+    pub fn spec(&self) -> deconflict_sim::SensingSpec {
+        deconflict_sim::SensingSpec {
+            range: None,
+            position_noise: self.position_noise,
+            heading_noise: self.heading_noise,
+            speed_noise: self.speed_noise,
+            latency_steps: self.latency_steps,
+            dropout: self.dropout,
+            period_steps: self.period_steps,
+            own_position_noise: self.own_position_noise,
+            own_heading_noise: self.own_heading_noise,
+            own_noise_correlation_time: self.own_noise_correlation_time,
+        }
+    }
 }
 
 /// The law's parameters as flags (run and bands).

@@ -7,11 +7,11 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use deconflict::Params;
 use deconflict_sim::{
-    read_snapshot, snapshot_vehicles, MethodOptions, Recording, RunSummary, Scenario, Settings,
-    SimError, TrajectoryCsv, World, LIVE_LAW,
+    read_snapshot, snapshot_vehicles, MethodOptions, Recording, RunSummary, Scenario, SensorModel,
+    Settings, SimError, TrajectoryCsv, World, LIVE_LAW,
 };
 
-use crate::cli::{LawArgs, RunArgs};
+use crate::cli::{LawArgs, RunArgs, SensingArgs};
 use crate::figures;
 use crate::mcap_export::McapExport;
 use crate::output::OutDir;
@@ -189,6 +189,8 @@ fn load_scenario(path: &Path, args: &RunArgs) -> Result<Loaded> {
     if let Some(r) = args.sensing_range {
         s.sensing_range = Some(r);
     }
+    scenario.sensing = sensing_flags(&args.sensing, scenario.sensing)?;
+    let s = &mut scenario.settings;
     let before = s.params;
     s.params = law_params(&args.law, s.params)?;
     let was_live = scenario.method == LIVE_LAW;
@@ -236,7 +238,10 @@ fn load_snapshot(path: &Path, args: &RunArgs) -> Result<Loaded> {
         .get(args.policy.as_deref().unwrap_or("deconflict"), "policy")
         .map_err(|e| anyhow::anyhow!("invalid --policy: {}", one_line(&e.to_string())))?;
     let policy = method.policy(&MethodOptions::new(params));
+    let sensing = sensing_flags(&args.sensing, SensorModel::PERFECT)?;
+    // A snapshot has no seed: its sensor draws are keyed by seed 0.
     let world = World::with_policy(settings, snapshot_vehicles(&rows, params.d_sep), policy)
+        .and_then(|w| w.with_sensor(sensing, 0))
         .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), one_line(&e.to_string())))?;
     let name = path
         .file_stem()
@@ -245,6 +250,18 @@ fn load_snapshot(path: &Path, args: &RunArgs) -> Result<Loaded> {
         name,
         source: path.to_path_buf(),
         world,
+    })
+}
+
+/// The sensor model `base` with the sensing flags' overrides, validated; an error names the
+/// flag (`--dropout`) and the value.
+fn sensing_flags(args: &SensingArgs, base: SensorModel) -> Result<SensorModel> {
+    args.spec().resolve(base).map_err(|e| match e {
+        SimError::Invalid { field, message } => {
+            let flag = field.trim_start_matches("sensing.").replace('_', "-");
+            anyhow::anyhow!("invalid --{flag}: {message}")
+        }
+        other => anyhow::anyhow!(one_line(&other.to_string())),
     })
 }
 

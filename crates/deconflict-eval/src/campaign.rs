@@ -33,7 +33,7 @@ use deconflict_baselines::{Cbf, HeadingBands, Orca, OrcaWithMargin};
 use deconflict_sim::{
     bearing, AsymmetricDeconflict, Avoidance, Count, Deconflict, DeconflictLive, DesiredPlan,
     ExitSpec, Generator, GoalPoint, HorizonSpec, LiveSpec, NoAvoidance, NonNegative, OptionValues,
-    Positive, Scenario, Settings, SimError, SplitMix64, VehiclePlan, PAPER_LAW,
+    Positive, Scenario, SensorModel, Settings, SimError, SplitMix64, VehiclePlan, PAPER_LAW,
 };
 
 /// The built-in smoke campaign (`campaigns/smoke.toml`): seconds on two cores.
@@ -732,6 +732,7 @@ impl Campaign {
                 } => non_cooperative_fraction,
                 _ => 0.0,
             },
+            sensing: SensorModel::PERFECT,
         })
     }
 

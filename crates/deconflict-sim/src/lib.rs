@@ -25,6 +25,7 @@ mod record;
 mod replay;
 mod rng;
 mod scenario;
+mod sensor;
 mod snapshot;
 mod vehicle;
 mod world;
@@ -55,5 +56,6 @@ pub use record::{
 pub use replay::{Mode, ReplayRecorder, ReplaySample};
 pub use rng::SplitMix64;
 pub use scenario::{load_file, DesiredSpec, GeneratorSpec, Scenario, ScenarioFile};
+pub use sensor::{sensing_toml, SensingSpec, SensorModel, MAX_HISTORY_STATES, MAX_SENSING_STEPS};
 pub use snapshot::{parse_snapshot, read_snapshot, snapshot_vehicles, SnapshotRow};
 pub use world::{Settings, Vehicle, VehicleStep, World, RELATIVE_SPEED_FLOOR};

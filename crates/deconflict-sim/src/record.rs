@@ -12,6 +12,7 @@ use deconflict::Saturation;
 use serde::Serialize;
 
 use crate::metrics::VehicleMetrics;
+use crate::sensor::SensorModel;
 use crate::world::World;
 
 /// One vehicle's sampled series; every vector is indexed like [`Recording::t`].
@@ -256,6 +257,9 @@ pub struct RunSummary {
     pub steps: usize,
     /// Sensing range, units (`null`: everyone senses everyone).
     pub sensing_range: Option<f64>,
+    /// The imperfect-sensing model (absent when sensing is perfect, the default).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensing: Option<SensorModel>,
     /// Controller parameters.
     pub params: ParamsRecord,
     /// The options of `deconflict-live` (absent for every other policy).
@@ -312,6 +316,7 @@ impl RunSummary {
             duration: settings.duration,
             steps: world.total_steps(),
             sensing_range: settings.sensing_range,
+            sensing: Some(world.sensor_model()).filter(|m| !m.is_perfect()),
             params: ParamsRecord {
                 d_sep: p.d_sep,
                 u_max: p.u_max,

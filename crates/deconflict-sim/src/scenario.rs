@@ -16,6 +16,7 @@ use crate::live_spec::LiveSpec;
 use crate::methods::{Method, MethodOptions, OptionValues, Registry, LIVE_LAW, PAPER_LAW};
 use crate::policy::Avoidance;
 use crate::rng::SplitMix64;
+use crate::sensor::{SensingSpec, SensorModel};
 use crate::world::{Settings, Vehicle, World};
 
 use crate::numbers::{Count, Finite, NonNegative, Positive};
@@ -249,6 +250,9 @@ pub struct ScenarioFile {
     pub seed: Option<u64>,
     /// Sensing range, units (default: everyone senses everyone).
     pub sensing_range: Option<Positive>,
+    /// Imperfect sensing: noise, latency, dropout, refresh period, navigation error
+    /// (default: perfect); `range` in it is `sensing_range`.
+    pub sensing: Option<SensingSpec>,
     /// Avoidance policy, a name of the registry the file is parsed with: "deconflict"
     /// (default), "deconflict-live", "deconflict-asym", "orca", "orca-margin", "cbf",
     /// "bands" or "none" with `deconflict_eval::registry()` (see `docs/comparison.md`).
@@ -294,6 +298,9 @@ pub struct Scenario {
     pub generators: Vec<Generator>,
     /// Fraction of all vehicles, chosen by the seed, that do not avoid (0: none).
     pub non_cooperative_fraction: f64,
+    /// Imperfect sensing (`[sensing]`; default [`SensorModel::PERFECT`]), its draws keyed
+    /// by `seed`.
+    pub sensing: SensorModel,
 }
 
 impl Scenario {
@@ -402,11 +409,22 @@ impl Scenario {
                 method.options(values, "options")?
             }
         };
+        let spec = file.sensing.unwrap_or_default();
+        let sensing = spec.resolve(SensorModel::PERFECT)?;
+        let sensing_range = match (file.sensing_range.map(|v| v.0), spec.checked_range()?) {
+            (Some(a), Some(b)) => {
+                return Err(SimError::invalid(
+                    "sensing.range",
+                    format!("{b} given besides sensing_range = {a}: give the range once"),
+                ))
+            }
+            (a, b) => a.or(b),
+        };
         let settings = Settings {
             params,
             dt: file.dt.map_or(0.01, |v| v.0),
             duration: file.duration.map_or(20.0, |v| v.0),
-            sensing_range: file.sensing_range.map(|v| v.0),
+            sensing_range,
         };
         let default_desired = file
             .desired
@@ -437,6 +455,7 @@ impl Scenario {
             listed,
             generators,
             non_cooperative_fraction: file.non_cooperative_fraction.map_or(0.0, |f| f.0),
+            sensing,
         })
     }
 
@@ -479,9 +498,13 @@ impl Scenario {
         Ok(out)
     }
 
-    /// A world for this scenario.
+    /// A world for this scenario (with its `[sensing]` model, keyed by its seed).
     pub fn world(&self) -> Result<World, SimError> {
-        World::with_policy(self.settings, self.vehicles()?, self.policy())
+        let world = World::with_policy(self.settings, self.vehicles()?, self.policy())?;
+        if self.sensing.is_perfect() {
+            return Ok(world);
+        }
+        world.with_sensor(self.sensing, self.seed)
     }
 }
 

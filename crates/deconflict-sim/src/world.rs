@@ -18,6 +18,7 @@ use crate::grid::Grid;
 use crate::integrate::{advance, closest_approach_within_step};
 use crate::metrics::{observe_item, Accumulator, Metrics, PairObservation, Scan};
 use crate::policy::{command, Avoidance, Command, Deconflict, Scratch};
+use crate::sensor::{perceive, SensorModel, SensorState};
 use crate::vehicle::{for_each_chunk, CHUNK};
 pub use crate::vehicle::{Vehicle, VehicleStep};
 
@@ -171,6 +172,8 @@ pub struct World {
     dips: Vec<(u32, u32)>,
     /// Keeping the storage order spatial as vehicles fly ([`World::keep_spatial_order`]).
     order: SpatialOrder,
+    /// Imperfect sensing ([`World::with_sensor`]); `None`: perfect (the default).
+    sensor: Option<Box<SensorState>>,
 }
 
 /// With a sensing range and more than one work item, vehicles are stored in grid-cell order
@@ -277,6 +280,10 @@ struct StepContext<'a> {
     at: PairObservation,
     /// The closest approach of the run before this instant (∞ at first).
     prior_min: f64,
+    /// Imperfect sensing: the model's state, the measured snapshot and the grid over it.
+    sensor: Option<(&'a SensorState, &'a [VehicleState], &'a Grid)>,
+    /// The step index.
+    step: usize,
 }
 
 impl StepContext<'_> {
@@ -308,13 +315,13 @@ impl StepContext<'_> {
         let own_entry = &self.sensed[i];
         let sweep_dt = if self.at.last { 0.0 } else { self.at.dt };
         let mut pairs = PairScan::new(i, own, own_entry.velocity(), sweep_dt, self.prior_min);
-        let sensing = if self.shared {
+        // The pair observations (true states); then what the vehicle senses.
+        if self.shared {
             for (j, n) in self.sensed.iter().enumerate() {
                 if j != i {
                     pairs.observe(j as u32, n, &mut w.pairs, &mut w.close);
                 }
             }
-            Sensing::shared(self.sensed, i)
         } else {
             let ids = &mut w.ids;
             ids.clear();
@@ -356,7 +363,33 @@ impl StepContext<'_> {
                 pairs.observe(j, &n, &mut w.pairs, &mut w.close);
                 w.sensed.push(n);
             }
-            Sensing::list(&w.sensed).with_own(own_entry)
+        }
+        let estimate;
+        let (own, sensing) = match self.sensor {
+            // Imperfect sensing: the sensor's picture and the navigation estimate.
+            Some((sensor, snapshot, grid)) => {
+                w.sensed.clear();
+                let d_sep = |j: usize| match self.pair_d_sep {
+                    Some(d) => d,
+                    None => vehicle.radius + self.vehicles[j].radius,
+                };
+                perceive(
+                    sensor,
+                    self.step,
+                    i,
+                    snapshot,
+                    grid,
+                    self.vehicles,
+                    self.range,
+                    d_sep,
+                    &mut w.ids,
+                    &mut w.sensed,
+                );
+                estimate = sensor.navigation.get(i).map_or(*own, |n| n.estimate);
+                (&estimate, Sensing::list(&w.sensed))
+            }
+            None if self.shared => (own, Sensing::shared(self.sensed, i)),
+            None => (own, Sensing::list(&w.sensed).with_own(own_entry)),
         };
         let mut step = pairs.finish();
         let t = self.at.t;
@@ -528,6 +561,7 @@ impl World {
                 reorders: 0,
             },
             vehicles,
+            sensor: None,
         };
         world.check_initial_separation();
         Ok(world)
@@ -571,6 +605,31 @@ impl World {
             });
         }
         (count, first)
+    }
+
+    /// The world with imperfect sensing `model` (`docs/formats/scenario.md`, `[sensing]`),
+    /// its draws keyed by `seed` (the scenario's). [`SensorModel::PERFECT`] changes nothing:
+    /// the same bits as a world without a model. Set before the first step; the model is
+    /// validated (errors name `sensing.<field>`) and the history latency and a period need,
+    /// (k + P) × n states, is allocated here, once.
+    pub fn with_sensor(mut self, model: SensorModel, seed: u64) -> Result<Self, SimError> {
+        if self.step_index > 0 {
+            return Err(SimError::invalid(
+                "sensing",
+                "the sensor model must be set before the first step",
+            ));
+        }
+        let dt = self.settings.dt;
+        self.sensor = SensorState::new(model, seed, self.states.len(), dt)?.map(Box::new);
+        Ok(self)
+    }
+
+    /// The imperfect-sensing model ([`SensorModel::PERFECT`] unless set by
+    /// [`World::with_sensor`]).
+    pub fn sensor_model(&self) -> SensorModel {
+        self.sensor
+            .as_ref()
+            .map_or(SensorModel::PERFECT, |s| s.model)
     }
 
     /// Warnings about the initial configuration (e.g. vehicles starting inside d_sep).
@@ -635,6 +694,10 @@ impl World {
             self.restore_spatial_order();
         }
         self.sense_all();
+        if let Some(sensor) = &mut self.sensor {
+            let range = self.settings.sensing_range;
+            sensor.prepare(self.step_index, &self.states, &self.vehicles, range);
+        }
         let at = PairObservation {
             t: self.time(),
             dt: self.settings.dt,
@@ -694,6 +757,12 @@ impl World {
                 .metrics
                 .min_separation()
                 .map_or(f64::INFINITY, |m| m.distance),
+            sensor: self.sensor.as_deref().map(|s| {
+                let snapshot = s.snapshot(self.step_index, &self.states);
+                let current = std::ptr::eq(snapshot, self.states.as_slice());
+                (s, snapshot, if current { &self.grid } else { &s.grid })
+            }),
+            step: self.step_index,
         };
         let pool = &self.workers;
         for w in lock(pool).iter_mut() {
@@ -901,10 +970,14 @@ impl World {
         }
         let (vehicles, states) = (&mut self.vehicles, &mut self.states);
         let metrics = &mut self.metrics;
+        let mut sensor = self.sensor.as_deref_mut();
         permute(&mut order, |a, b| {
             vehicles.swap(a, b);
             states.swap(a, b);
             metrics.swap_vehicles(a, b);
+            if let Some(s) = sensor.as_mut() {
+                s.swap(a, b);
+            }
         });
         metrics.renumber_pairs(&new_position);
         self.order.sorted_at = self.step_index;

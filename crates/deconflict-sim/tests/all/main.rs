@@ -10,4 +10,5 @@ mod live;
 mod metrics;
 mod paper;
 mod robustness;
+mod sensing;
 mod theorems;
