@@ -7,8 +7,9 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use deconflict_eval::{
-    comparison_figures, merge_dirs, run_campaign, write_summary, Campaign, PanelData, Progress,
-    SeriesKind, Summary, RESULTS_FILE, SUMMARY_FILE, TIMINGS_SUMMARY_FILE,
+    comparison_figures, merge_dirs, run_campaign, write_summary, Campaign, Degradation, FigureData,
+    PanelData, Progress, SeriesKind, RESULTS_FILE, ROBUSTNESS_FILE, SUMMARY_FILE,
+    TIMINGS_SUMMARY_FILE,
 };
 use deconflict_plot::{render_panels, Panel, PanelsFigure, Series, SeriesPoint, SeriesStyle};
 
@@ -86,8 +87,16 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
         args.out.join(SUMMARY_FILE),
         args.out.join(TIMINGS_SUMMARY_FILE),
     ];
+    // Degradation curves, for a campaign with imperfect sensing only.
+    let curves = Degradation::new(&campaign, &rows);
+    if curves.is_some() {
+        written.push(args.out.join(ROBUSTNESS_FILE));
+    }
     if !args.no_plots {
-        written.extend(figures(&summary, &args.out)?);
+        written.extend(figures(comparison_figures(&summary), &args.out)?);
+        if let Some(c) = &curves {
+            written.extend(figures(c.figures(), &args.out)?);
+        }
     }
     let mut text = format!(
         "campaign {:?}: {note}; {} of {} runs in {} ({:.1} s)\n",
@@ -109,11 +118,12 @@ fn print_scenario(campaign: &Campaign, run: usize) -> Result<()> {
     Ok(())
 }
 
-/// Draws the comparison figures ([`comparison_figures`]) into `dir`; returns the files written.
-fn figures(summary: &Summary, dir: &Path) -> Result<Vec<PathBuf>> {
+/// Draws `figures` (the comparison figures, [`comparison_figures`], or the degradation
+/// curves) into `dir`; returns the files written.
+fn figures(figures: Vec<FigureData>, dir: &Path) -> Result<Vec<PathBuf>> {
     let out = OutDir::create(dir)?;
     let mut written = Vec::new();
-    for figure in comparison_figures(summary) {
+    for figure in figures {
         let panels: Vec<Panel> = figure.panels.iter().map(panel).collect();
         let rendered = render_panels(&PanelsFigure {
             title: &figure.title,

@@ -31,9 +31,10 @@ use serde::Deserialize;
 
 use deconflict_baselines::{Cbf, HeadingBands, Orca, OrcaWithMargin};
 use deconflict_sim::{
-    bearing, AsymmetricDeconflict, Avoidance, Count, Deconflict, DeconflictLive, DesiredPlan,
-    ExitSpec, Generator, GoalPoint, HorizonSpec, LiveSpec, NoAvoidance, NonNegative, OptionValues,
-    Positive, Scenario, SensorModel, Settings, SimError, SplitMix64, VehiclePlan, PAPER_LAW,
+    bearing, sensing_toml, AsymmetricDeconflict, Avoidance, Count, Deconflict, DeconflictLive,
+    DesiredPlan, ExitSpec, Generator, GoalPoint, HorizonSpec, LiveSpec, NoAvoidance, NonNegative,
+    OptionValues, Positive, Scenario, SensingSpec, SensorModel, Settings, SimError, SplitMix64,
+    VehiclePlan, PAPER_LAW,
 };
 
 /// The built-in smoke campaign (`campaigns/smoke.toml`): seconds on two cores.
@@ -65,6 +66,9 @@ pub struct CampaignFile {
     pub dt: Option<Positive>,
     /// Sensing range, units (default: everyone senses everyone, the paper's setting).
     pub sensing_range: Option<Positive>,
+    /// Imperfect sensing of every run (default: perfect); a family's `sensing` table
+    /// overrides keys of it. `range` in it is `sensing_range`.
+    pub sensing: Option<SensingSpec>,
     /// Controller and vehicle parameters shared by every method.
     pub params: Option<CampaignParams>,
     /// Parameterised baselines.
@@ -162,6 +166,8 @@ pub enum FamilySpec {
         seeds: Option<Count>,
         /// Duration override, s.
         duration: Option<Positive>,
+        /// Imperfect sensing of this family's runs: keys override the campaign's `[sensing]`.
+        sensing: Option<SensingSpec>,
         /// Arc length between neighbours on the circle, units (default 3).
         spacing: Option<Positive>,
         /// Smallest radius, units (default 10).
@@ -182,6 +188,8 @@ pub enum FamilySpec {
         seeds: Option<Count>,
         /// Duration override, s.
         duration: Option<Positive>,
+        /// Imperfect sensing of this family's runs: keys override the campaign's `[sensing]`.
+        sensing: Option<SensingSpec>,
         /// Disc radius, units (default 25).
         radius: Option<Positive>,
         /// Heading jitter around the bearing to the goal, ± rad (default 0.3).
@@ -204,6 +212,8 @@ pub enum FamilySpec {
         seeds: Option<Count>,
         /// Duration override, s.
         duration: Option<Positive>,
+        /// Imperfect sensing of this family's runs: keys override the campaign's `[sensing]`.
+        sensing: Option<SensingSpec>,
         /// 2 or 4.
         flows: Count,
         /// Spacing along a stream, units (default 5).
@@ -222,6 +232,8 @@ pub enum FamilySpec {
         seeds: Option<Count>,
         /// Duration override, s.
         duration: Option<Positive>,
+        /// Imperfect sensing of this family's runs: keys override the campaign's `[sensing]`.
+        sensing: Option<SensingSpec>,
         /// Initial distance, units (default 20).
         separation: Option<Positive>,
         /// Largest lateral offset, units (default 1.5).
@@ -236,6 +248,8 @@ pub enum FamilySpec {
         seeds: Option<Count>,
         /// Duration override, s.
         duration: Option<Positive>,
+        /// Imperfect sensing of this family's runs: keys override the campaign's `[sensing]`.
+        sensing: Option<SensingSpec>,
         /// Initial distance, units (default 8).
         separation: Option<Positive>,
         /// Speed of the trailing vehicle (default 1.5).
@@ -256,6 +270,8 @@ pub enum FamilySpec {
         seeds: Option<Count>,
         /// Duration override, s.
         duration: Option<Positive>,
+        /// Imperfect sensing of this family's runs: keys override the campaign's `[sensing]`.
+        sensing: Option<SensingSpec>,
         /// Disc radius, units (default 8).
         radius: Option<Positive>,
         /// Heading jitter around inward, ± rad (default 0.35).
@@ -435,6 +451,9 @@ pub struct Family {
     pub duration: Option<f64>,
     /// The generator and its resolved parameters.
     pub kind: FamilyKind,
+    /// Imperfect sensing of its runs ([`SensorModel::PERFECT`] unless the campaign's or the
+    /// family's `[sensing]` sets one).
+    pub sensing: SensorModel,
 }
 
 /// A family's generator with every default filled in (see [`FamilySpec`]).
@@ -472,6 +491,20 @@ pub enum FamilyKind {
         radius: f64,
         jitter: f64,
     },
+}
+
+impl FamilySpec {
+    /// The family's `sensing` table, if it has one.
+    fn sensing(&self) -> Option<&SensingSpec> {
+        match self {
+            FamilySpec::CircleSwap { sensing, .. }
+            | FamilySpec::RandomDisc { sensing, .. }
+            | FamilySpec::CrossingFlows { sensing, .. }
+            | FamilySpec::HeadOn { sensing, .. }
+            | FamilySpec::Overtaking { sensing, .. }
+            | FamilySpec::RandomConflicted { sensing, .. } => sensing.as_ref(),
+        }
+    }
 }
 
 impl FamilyKind {
@@ -642,9 +675,20 @@ impl Campaign {
                 "the campaign has no [[family]]",
             ));
         }
+        let spec = file.sensing.unwrap_or_default();
+        let sensing = spec.resolve(SensorModel::PERFECT)?;
+        let sensing_range = match (file.sensing_range.map(|v| v.0), spec.checked_range()?) {
+            (Some(a), Some(b)) => {
+                return Err(SimError::invalid(
+                    "sensing.range",
+                    format!("{b} given besides sensing_range = {a}: give the range once"),
+                ))
+            }
+            (a, b) => a.or(b),
+        };
         let mut families: Vec<Family> = Vec::new();
         for (k, f) in file.family.iter().enumerate() {
-            let family = resolve_family(f, file.seeds.0 as u64, params.d_sep)
+            let family = resolve_family(f, file.seeds.0 as u64, params.d_sep, sensing)
                 .map_err(|e| prefix(e, &format!("family[{k}]")))?;
             if families.iter().any(|g| g.name == family.name) {
                 return Err(SimError::invalid(
@@ -663,7 +707,7 @@ impl Campaign {
             methods,
             families,
             dt: file.dt.map_or(0.01, |v| v.0),
-            sensing_range: file.sensing_range.map(|v| v.0),
+            sensing_range,
             params,
         };
         // Every scenario of the campaign must build: fail now, not after an hour of runs.
@@ -732,7 +776,7 @@ impl Campaign {
                 } => non_cooperative_fraction,
                 _ => 0.0,
             },
-            sensing: SensorModel::PERFECT,
+            sensing: f.sensing,
         })
     }
 
@@ -940,6 +984,7 @@ impl Campaign {
                 }
             }
         }
+        t.push_str(&sensing_toml(&s.sensing));
         Ok(t)
     }
 
@@ -1216,7 +1261,12 @@ fn fraction(field: &str, v: Option<NonNegative>, default: f64) -> Result<f64, Si
     Ok(f)
 }
 
-fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Family, SimError> {
+fn resolve_family(
+    f: &FamilySpec,
+    campaign_seeds: u64,
+    d_sep: f64,
+    sensing: SensorModel,
+) -> Result<Family, SimError> {
     let seed_count = |s: &Option<Count>| s.map_or(campaign_seeds, |c| c.0 as u64);
     let (name, sizes, seeds, duration, kind) = match f {
         FamilySpec::CircleSwap {
@@ -1224,6 +1274,7 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
             sizes,
             seeds,
             duration,
+            sensing: _,
             spacing,
             min_radius,
             jitter,
@@ -1236,6 +1287,7 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
             sizes,
             seeds,
             duration,
+            sensing: _,
             radius,
             jitter,
             min_spacing,
@@ -1255,6 +1307,7 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
             sizes,
             seeds,
             duration,
+            sensing: _,
             flows,
             spacing,
             distance,
@@ -1267,6 +1320,7 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
             name,
             seeds,
             duration,
+            sensing: _,
             separation,
             max_offset,
         } => {
@@ -1280,6 +1334,7 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
             name,
             seeds,
             duration,
+            sensing: _,
             separation,
             fast_speed,
             slow_speed,
@@ -1293,6 +1348,7 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
             sizes,
             seeds,
             duration,
+            sensing: _,
             radius,
             jitter,
         } => {
@@ -1303,7 +1359,20 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
             (name, sizes_of(sizes)?, seed_count(seeds), duration, kind)
         }
     };
-    check_seeds(&kind, seeds)?;
+    let sensing = match f.sensing() {
+        Some(spec) if spec.range.is_some() => {
+            return Err(SimError::invalid(
+                "sensing.range",
+                "the sensing range is campaign-wide: set sensing_range at the top",
+            ))
+        }
+        Some(spec) => spec.resolve(sensing)?,
+        None => sensing,
+    };
+    // Noise and dropout draw from the seed: then every family depends on it.
+    if !sensing.draws_random_numbers() {
+        check_seeds(&kind, seeds)?;
+    }
     let name = name.clone().unwrap_or_else(|| kind.kind_name().to_string());
     if !valid_name(&name) {
         return Err(SimError::invalid(
@@ -1317,6 +1386,7 @@ fn resolve_family(f: &FamilySpec, campaign_seeds: u64, d_sep: f64) -> Result<Fam
         seeds,
         duration: duration.map(|d| d.0),
         kind,
+        sensing,
     })
 }
 

@@ -13,6 +13,7 @@ mod campaign;
 mod figure_data;
 mod paper;
 mod results;
+mod robustness;
 mod runner;
 mod summary;
 
@@ -30,6 +31,7 @@ pub use paper::{
     PaperRuns, RunEvidence, SeedRun,
 };
 pub use results::ResultRow;
+pub use robustness::{Degradation, DegradationPoint, ROBUSTNESS_FILE};
 pub use runner::{
     merge_dirs, read_results, read_timings, results_header, row_line, run_campaign, run_one,
     timings_markdown, write_summary, CampaignOutcome, Progress, RunOutput, Shard, TimingRow,

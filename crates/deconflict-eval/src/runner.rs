@@ -358,7 +358,8 @@ pub fn run_one(campaign: &Campaign, spec: &RunSpec) -> Result<RunOutput, SimErro
     let scenario = campaign.scenario(spec.family, spec.n, spec.seed)?;
     let start = Instant::now();
     let (policy, cbf) = method.build();
-    let mut world = World::with_policy(scenario.settings, scenario.vehicles()?, policy)?;
+    let mut world = World::with_policy(scenario.settings, scenario.vehicles()?, policy)?
+        .with_sensor(scenario.sensing, scenario.seed)?;
     let goals = family.kind.has_goals();
     let mut tracker = Tracker::new(&world, goals);
     world.run(|w| {
@@ -970,6 +971,12 @@ pub fn write_summary(
 ) -> Result<crate::summary::Summary, SimError> {
     let summary = crate::summary::Summary::new(campaign, rows);
     write_whole(&dir.join(SUMMARY_FILE), summary.markdown().as_bytes())?;
+    if let Some(curves) = crate::robustness::Degradation::new(campaign, rows) {
+        write_whole(
+            &dir.join(crate::robustness::ROBUSTNESS_FILE),
+            curves.markdown().as_bytes(),
+        )?;
+    }
     let timings = read_timings(&dir.join(TIMINGS_FILE));
     write_whole(
         &dir.join(TIMINGS_SUMMARY_FILE),

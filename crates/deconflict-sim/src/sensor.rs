@@ -151,6 +151,15 @@ impl SensorModel {
         Ok(())
     }
 
+    /// The model draws random numbers (noise or dropout), so that a run depends on the seed.
+    pub fn draws_random_numbers(&self) -> bool {
+        self.position_noise > 0.0
+            || self.heading_noise > 0.0
+            || self.speed_noise > 0.0
+            || self.dropout > 0.0
+            || self.degrades_own()
+    }
+
     /// The neighbour pictures differ from the truth (noise, latency, dropout or a period).
     fn degrades_neighbours(&self) -> bool {
         self.position_noise > 0.0

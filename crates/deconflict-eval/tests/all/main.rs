@@ -3,3 +3,4 @@
 
 mod compare;
 mod methods;
+mod sensing;

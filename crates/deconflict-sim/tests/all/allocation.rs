@@ -41,9 +41,26 @@ fn allocations() -> usize {
 
 #[test]
 fn steady_state_steps_do_not_allocate() {
-    for (name, range) in [("paper_random", None), ("random_disc", Some(8.0))] {
+    // Imperfect sensing too: its history is allocated once, with the world.
+    let noisy = deconflict_sim::SensorModel {
+        position_noise: 0.1,
+        heading_noise: 0.02,
+        latency_steps: 3,
+        dropout: 0.1,
+        period_steps: 2,
+        own_position_noise: 0.05,
+        own_noise_correlation_time: 0.5,
+        ..deconflict_sim::SensorModel::PERFECT
+    };
+    for (name, range, sensing) in [
+        ("paper_random", None, None),
+        ("random_disc", Some(8.0), None),
+        ("paper_random", None, Some(noisy)),
+        ("random_disc", Some(8.0), Some(noisy)),
+    ] {
         let mut s = scenario(name);
         s.settings.sensing_range = range;
+        s.sensing = sensing.unwrap_or_default();
         let mut world = s.world().unwrap();
         // Warm-up: buffers grow to the largest neighbour count of the run's first steps.
         for _ in 0..50 {
