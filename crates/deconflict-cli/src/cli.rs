@@ -175,7 +175,7 @@ pub struct RunArgs {
     pub sensing_range: Option<f64>,
 
     #[command(flatten)]
-    pub sensing: SensingArgs,
+    pub sensing: Box<SensingArgs>,
 
     #[command(flatten)]
     pub threads: ThreadArgs,

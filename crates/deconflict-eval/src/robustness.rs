@@ -9,6 +9,8 @@
 //! point              (axis, level, method): every run of every family at that level, pooled
 //!                    over the campaign's scenarios, sizes and seeds
 //! collision rate     runs with a collision / runs, Wilson 95 % interval (as summary.md)
+//! deep rate          runs whose minimum separation fell below 0.9 d_sep (summary.md's deep
+//!                    failures: not a graze of d_sep) / runs, Wilson 95 % interval
 //! min separation     median over the runs of the run's minimum separation, bars p5 … p95
 //!                    (nearest rank)
 //! ```
@@ -23,7 +25,7 @@ use deconflict_sim::SensorModel;
 use crate::campaign::Campaign;
 use crate::figure_data::{FigureData, PanelData, PointData, SeriesData, SeriesKind};
 use crate::results::ResultRow;
-use crate::summary::{quantile, wilson_interval};
+use crate::summary::{quantile, wilson_interval, DEEP};
 
 /// The tables of the degradation curves in a campaign's directory (written only for a
 /// campaign with imperfect sensing).
@@ -111,6 +113,10 @@ pub struct DegradationPoint {
     pub failures: usize,
     /// Wilson 95 % interval of failures / runs.
     pub failure_ci: (f64, f64),
+    /// Runs whose minimum separation is below [`DEEP`] · d_sep.
+    pub deep_failures: usize,
+    /// Wilson 95 % interval of deep_failures / runs.
+    pub deep_ci: (f64, f64),
     /// Median, p5 and p95 of the runs' minimum separations (runs where no pair ever sensed
     /// each other are left out).
     pub min_separation: Option<(f64, f64, f64)>,
@@ -179,6 +185,11 @@ impl Degradation {
                         continue;
                     }
                     let failures = mine.iter().filter(|r| r.collision_pairs > 0).count();
+                    let deep = DEEP * campaign.params.d_sep;
+                    let deep_failures = mine
+                        .iter()
+                        .filter(|r| r.min_separation.is_some_and(|d| d < deep))
+                        .count();
                     let seps: Vec<f64> = mine.iter().filter_map(|r| r.min_separation).collect();
                     let min_separation = quantile(&seps, 0.5).and_then(|median| {
                         Some((median, quantile(&seps, 0.05)?, quantile(&seps, 0.95)?))
@@ -190,6 +201,8 @@ impl Degradation {
                         runs: mine.len(),
                         failures,
                         failure_ci: wilson_interval(failures, mine.len()),
+                        deep_failures,
+                        deep_ci: wilson_interval(deep_failures, mine.len()),
                         min_separation,
                     });
                 }
@@ -210,8 +223,8 @@ impl Degradation {
             .collect()
     }
 
-    /// `robustness_collisions` (runs with a collision against each axis, Wilson bars) and
-    /// `robustness_min_separation` (median minimum separation, p5–p95 bars, d_sep marked by
+    /// `robustness_collisions` (runs with a collision against each axis, Wilson bars),
+    /// `robustness_deep_collisions` (runs below 0.9 d_sep) and `robustness_min_separation` (median minimum separation, p5–p95 bars, d_sep marked by
     /// the panel's title): one panel per axis, one line per method.
     pub fn figures(&self) -> Vec<FigureData> {
         let panels = |value: &dyn Fn(&DegradationPoint) -> Option<PointData>,
@@ -251,6 +264,17 @@ impl Degradation {
             "fraction of runs with a collision",
             Some((0.0, 1.02)),
         );
+        let deep = panels(
+            &|p| {
+                Some(PointData {
+                    x: p.level,
+                    y: p.deep_failures as f64 / p.runs as f64,
+                    y_err: Some(p.deep_ci),
+                })
+            },
+            "fraction of runs below 0.9 d_sep",
+            Some((0.0, 1.02)),
+        );
         let separation = panels(
             &|p| {
                 p.min_separation.map(|(median, lo, hi)| PointData {
@@ -281,6 +305,15 @@ impl Degradation {
                 "Wilson 95 % CI",
             ),
             figure(
+                "robustness_deep_collisions",
+                format!(
+                    "Runs closer than {DEEP} d_sep against sensing quality ({})",
+                    self.campaign
+                ),
+                deep,
+                "Wilson 95 % CI",
+            ),
+            figure(
                 "robustness_min_separation",
                 format!(
                     "Minimum separation per run, median ({}; d_sep = {})",
@@ -299,8 +332,8 @@ impl Degradation {
         let _ = writeln!(t, "# Degradation curves: {}\n", self.campaign);
         let _ = writeln!(
             t,
-            "Each cell: runs with a collision / runs; median minimum separation (p5 in \
-             brackets), units; d_sep = {}.\n",
+            "Each cell: runs with a collision / runs, runs below {DEEP} d_sep in brackets; \
+             median minimum separation (p5 in brackets), units; d_sep = {}.\n",
             self.d_sep
         );
         for axis in self.axes() {
@@ -329,10 +362,13 @@ impl Degradation {
                     let cell = match p {
                         None => " – |".to_string(),
                         Some(p) => match p.min_separation {
-                            Some((median, p5, _)) => {
-                                format!(" {}/{}; {median:.3} ({p5:.3}) |", p.failures, p.runs)
+                            Some((median, p5, _)) => format!(
+                                " {}/{} ({}); {median:.3} ({p5:.3}) |",
+                                p.failures, p.runs, p.deep_failures
+                            ),
+                            None => {
+                                format!(" {}/{} ({}); – |", p.failures, p.runs, p.deep_failures)
                             }
-                            None => format!(" {}/{}; – |", p.failures, p.runs),
                         },
                     };
                     line.push_str(&cell);

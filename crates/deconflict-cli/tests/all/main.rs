@@ -464,6 +464,79 @@ mod bad_input {
         }
         rejects(&["run", "--out", "{out}"], &["SCENARIO.toml"]);
     }
+
+    #[test]
+    fn sensing_flags_set_the_model_and_bad_values_name_the_flag() {
+        let tmp = TempDir::new().unwrap();
+        let file = scenario("head_on.toml");
+        let run = |dir: &str, extra: &[&str]| {
+            let out = tmp.path().join(dir);
+            let mut args = vec![
+                "run",
+                &file,
+                "--out",
+                s(&out),
+                "--duration",
+                "3",
+                "--no-plots",
+            ];
+            args.extend_from_slice(extra);
+            assert_success(&deconflict(&args));
+            (
+                fs::read_to_string(out.join("metrics.json")).unwrap(),
+                fs::read(out.join("trajectory.csv")).unwrap(),
+            )
+        };
+        let (plain, plain_csv) = run("plain", &[]);
+        let (zero, zero_csv) = run("zero", &["--position-noise", "0", "--latency-steps", "0"]);
+        assert_eq!(plain, zero, "zero flags change nothing");
+        assert_eq!(plain_csv, zero_csv);
+        let (noisy, noisy_csv) = run(
+            "noisy",
+            &[
+                "--position-noise",
+                "0.2",
+                "--heading-noise",
+                "0.05",
+                "--speed-noise",
+                "0.1",
+                "--latency-steps",
+                "4",
+                "--dropout",
+                "0.25",
+                "--period-steps",
+                "3",
+                "--own-position-noise",
+                "0.1",
+                "--own-heading-noise",
+                "0.01",
+                "--own-noise-correlation-time",
+                "1.5",
+            ],
+        );
+        assert_ne!(plain_csv, noisy_csv);
+        let json: serde_json::Value = serde_json::from_str(&noisy).unwrap();
+        let m = &json["sensing"];
+        assert_eq!(m["position_noise"], 0.2);
+        assert_eq!(m["latency_steps"], 4);
+        assert_eq!(m["dropout"], 0.25);
+        assert_eq!(m["period_steps"], 3);
+        assert_eq!(m["own_noise_correlation_time"], 1.5);
+        assert!(!plain.contains("\"sensing\""));
+        for (flag, value) in [
+            ("--position-noise", "-0.1"),
+            ("--heading-noise", "inf"),
+            ("--dropout", "1.5"),
+            ("--period-steps", "0"),
+            ("--latency-steps", "-2"),
+            ("--own-noise-correlation-time", "-1"),
+        ] {
+            rejects(
+                &["run", &file, "--out", "{out}", flag, value],
+                &[flag, value],
+            );
+        }
+    }
 }
 
 mod bands {

@@ -160,7 +160,7 @@ fn degradation_points_count_the_rows_of_their_families() {
     assert_eq!(d.points.len(), 2 * 2 * 3);
     for p in &d.points {
         let family = match (p.axis, p.level) {
-            (_, l) if l == 0.0 => "disc",
+            (_, 0.0) => "disc",
             ("position_noise", _) => "disc-pos0.3",
             ("latency_steps", _) => "disc-lat20",
             other => panic!("unexpected point {other:?}"),
@@ -174,6 +174,12 @@ fn degradation_points_count_the_rows_of_their_families() {
             p.failures,
             mine.iter().filter(|r| r.collision_pairs > 0).count()
         );
+        assert_eq!(
+            p.deep_failures,
+            mine.iter()
+                .filter(|r| r.min_separation.is_some_and(|d| d < 1.8))
+                .count()
+        );
         let mut seps: Vec<f64> = mine.iter().filter_map(|r| r.min_separation).collect();
         seps.sort_by(f64::total_cmp);
         // Two runs: the nearest-rank median is the smaller one, p95 the larger.
@@ -181,7 +187,7 @@ fn degradation_points_count_the_rows_of_their_families() {
         assert_eq!((median, hi), (seps[0], seps[1]));
     }
     let figures = d.figures();
-    assert_eq!(figures.len(), 2);
+    assert_eq!(figures.len(), 3);
     assert!(figures.iter().all(|f| f.panels.len() == 2));
     let md = d.markdown();
     assert!(
