@@ -116,6 +116,7 @@ pub fn campaign_run(
     let (policy, _) = method.build();
     let mut world =
         World::with_policy(scenario.settings, scenario.vehicles().map_err(err)?, policy)
+            .and_then(|w| w.with_sensor(scenario.sensing, scenario.seed))
             .map_err(err)?;
     let mut rec = ReplayRecorder::new(&world, stride(&world, 1));
     let pool = thread_pool(threads)?;
