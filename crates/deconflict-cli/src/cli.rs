@@ -194,6 +194,12 @@ pub struct RunArgs {
     #[arg(long, value_name = "IDS")]
     pub vehicles: Option<crate::vehicle_select::VehicleSelection>,
 
+    /// Run even when the output is estimated above the limit (10 GB: trajectory.csv at
+    /// about 130 bytes per vehicle per written instant, MCAP at about 2600); otherwise such
+    /// a run is refused before it starts, suggesting a --record-every
+    #[arg(long)]
+    pub allow_large_output: bool,
+
     /// Also write the run as MCAP for Foxglove / ROS 2 tools: poses (/tf, /poses), discs and
     /// headings (/scene), conflicting-heading bands (/bands, /bands/data); every
     /// --record-every-th instant (needs a build with `--features mcap`)

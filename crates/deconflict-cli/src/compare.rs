@@ -86,8 +86,16 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
         args.out.join(SUMMARY_FILE),
         args.out.join(TIMINGS_SUMMARY_FILE),
     ];
+    let mut removed = Vec::new();
     if !args.no_plots {
         written.extend(figures(&summary, &args.out)?);
+    } else {
+        // Figures of earlier results in DIR would not match the rows just summarised.
+        let stale: Vec<String> = comparison_figures(&summary)
+            .iter()
+            .flat_map(|f| [format!("{}.svg", f.stem), format!("{}.png", f.stem)])
+            .collect();
+        removed = OutDir::create(&args.out)?.remove_stale(&stale)?;
     }
     let mut text = format!(
         "campaign {:?}: {note}; {} of {} runs in {} ({:.1} s)\n",
@@ -99,6 +107,12 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
     );
     for p in written {
         text.push_str(&format!("wrote {}\n", p.display()));
+    }
+    if !removed.is_empty() {
+        text.push_str(&format!(
+            "removed the earlier {} (--no-plots: not of these results)\n",
+            removed.join(", ")
+        ));
     }
     print_out(&text);
     Ok(())

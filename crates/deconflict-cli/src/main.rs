@@ -45,6 +45,7 @@ fn main() -> ExitCode {
         }
     };
     progress::set_quiet(cli.quiet);
+    clean_up_on_signals();
     let result = match &cli.command {
         Command::Run(args) => run::run(args),
         Command::Bands(args) => bands::bands(args, &mut std::io::stdout().lock()),
@@ -61,6 +62,42 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// On SIGINT, SIGTERM or SIGHUP: remove the temporary files of every unfinished output file
+/// ([`deconflict_sim::remove_temp_files`]; finished files are whole, and a campaign resumes),
+/// say so on stderr and exit with the conventional status 128 + signal (130, 143, 129).
+/// Without a handler the signal would end the process with its temporary files in place.
+fn clean_up_on_signals() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
+        return; // No handler: the default action, as before.
+    };
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            let removed = deconflict_sim::remove_temp_files();
+            let name = match signal {
+                SIGINT => "SIGINT",
+                SIGTERM => "SIGTERM",
+                _ => "SIGHUP",
+            };
+            eprintln!("\n{}", interrupted_message(name, removed.len()));
+            std::process::exit(128 + signal);
+        }
+    });
+}
+
+/// The line printed when a signal ends the process.
+fn interrupted_message(signal: &str, removed: usize) -> String {
+    let files = match removed {
+        0 => "no unfinished file to remove".to_string(),
+        1 => "removed 1 unfinished temporary file".to_string(),
+        n => format!("removed {n} unfinished temporary files"),
+    };
+    format!(
+        "error: interrupted by {signal}: {files}; the files already written are whole \
+         (`compare` resumes where it stopped when run again)"
+    )
 }
 
 /// `deconflict bands ... | head` closing the pipe early is not an error.

@@ -22,6 +22,26 @@ use crate::{one_line, print_out, thread_pool};
 /// Figures are drawn for at most this many vehicles.
 pub const MAX_PLOTTED_VEHICLES: usize = 200;
 
+/// The largest output a run writes without `--allow-large-output`, bytes (10 GB), as
+/// estimated before it starts ([`output_estimate`]).
+pub const MAX_OUTPUT_BYTES: u64 = 10_000_000_000;
+
+/// Bytes of one trajectory.csv row, for the estimate: a row of the shipped scenarios holds
+/// 90 to 130 (full-precision numbers).
+pub const CSV_ROW_BYTES: u64 = 130;
+
+/// Bytes of MCAP messages per vehicle per written instant, for the estimate (207 MB for 20
+/// vehicles x 4001 instants, docs/performance.md).
+pub const MCAP_VEHICLE_INSTANT_BYTES: u64 = 2600;
+
+/// The figures and the replay a run may write: removed when this run does not write them.
+const FIGURE_FILES: [&str; 4] = [
+    "trajectories.svg",
+    "trajectories.png",
+    "controls.svg",
+    "controls.png",
+];
+
 /// A checked input: a world ready to run.
 struct Loaded {
     name: String,
@@ -49,6 +69,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         .as_ref()
         .map(|s| s.indices(&ids))
         .transpose()?;
+    check_output_size(&world, args)?;
     let mut mcap = (args.mcap.as_deref())
         .map(|path| McapExport::create(path, args.record_every))
         .transpose()?;
@@ -148,6 +169,15 @@ pub fn run(args: &RunArgs) -> Result<()> {
             " (figures skipped: {n} vehicles, drawn for at most {MAX_PLOTTED_VEHICLES})"
         ));
     }
+    // Figures and a replay of an earlier run into DIR would not match this run's data.
+    let mut stale: Vec<String> = Vec::new();
+    if !plots {
+        stale.extend(FIGURE_FILES.iter().map(|f| f.to_string()));
+    }
+    if replay.is_none() {
+        stale.push(replay::FILE.to_string());
+    }
+    let removed = out.remove_stale(&stale)?;
 
     figures_note.push_str(&replay::write(
         &out,
@@ -156,6 +186,7 @@ pub fn run(args: &RunArgs) -> Result<()> {
         &name,
         args.no_replay,
     )?);
+    figures_note.push_str(&crate::output::removed_note(&removed));
     print_out(&summary_text(
         &summary,
         elapsed,
@@ -165,6 +196,67 @@ pub fn run(args: &RunArgs) -> Result<()> {
         &figures_note,
     ));
     Ok(())
+}
+
+/// The bytes a run of `world` writes, estimated before it starts: trajectory.csv at
+/// [`CSV_ROW_BYTES`] per vehicle per written instant (every `record_every`-th, and the
+/// first), and the MCAP file, if asked for, at [`MCAP_VEHICLE_INSTANT_BYTES`].
+pub fn output_estimate(n: usize, steps: usize, record_every: usize, mcap: bool) -> u64 {
+    let per_instant = n as u64
+        * (CSV_ROW_BYTES + if mcap { MCAP_VEHICLE_INSTANT_BYTES } else { 0 });
+    per_instant.saturating_mul((steps / record_every) as u64 + 1)
+}
+
+/// Refuses (before anything is written) a run whose output is estimated above
+/// [`MAX_OUTPUT_BYTES`], unless `--allow-large-output`; the error says how large, and which
+/// `--record-every` brings it under the limit.
+fn check_output_size(world: &World, args: &RunArgs) -> Result<()> {
+    let n = world.vehicles().len();
+    let steps = world.total_steps();
+    let mcap = args.mcap.is_some();
+    let bytes = output_estimate(n, steps, args.record_every, mcap);
+    if bytes <= MAX_OUTPUT_BYTES || args.allow_large_output {
+        return Ok(());
+    }
+    let instants = (steps / args.record_every) as u64 + 1;
+    let files = if mcap {
+        "trajectory.csv and the MCAP file"
+    } else {
+        "trajectory.csv"
+    };
+    let per_instant = output_estimate(n, 0, 1, mcap);
+    let max_instants = MAX_OUTPUT_BYTES / per_instant.max(1);
+    let fix = if max_instants >= 2 {
+        let k = (steps as u64).div_ceil(max_instants - 1).max(1);
+        format!(
+            "write every K-th instant with --record-every K (--record-every {k} writes about {}), shorten --duration",
+            size_text(output_estimate(n, steps, k as usize, mcap))
+        )
+    } else {
+        "fewer vehicles".to_string()
+    };
+    anyhow::bail!(
+        "the run would write about {} to {files} ({n} vehicles x {instants} written instants), more than the limit of {}: {fix}, or pass --allow-large-output",
+        size_text(bytes),
+        size_text(MAX_OUTPUT_BYTES)
+    )
+}
+
+/// A byte count for people, in decimal units: "650 MB", "2.7 TB".
+fn size_text(bytes: u64) -> String {
+    let units = [(1e12, "TB"), (1e9, "GB"), (1e6, "MB"), (1e3, "kB")];
+    let b = bytes as f64;
+    for (scale, unit) in units {
+        if b >= scale {
+            let v = b / scale;
+            return if v < 10.0 {
+                format!("{v:.1} {unit}")
+            } else {
+                format!("{v:.0} {unit}")
+            };
+        }
+    }
+    format!("{bytes} bytes")
 }
 
 fn load(args: &RunArgs) -> Result<Loaded> {
@@ -296,6 +388,15 @@ fn summary_text(
         "  simulated      {} s at dt = {} s: {} steps in {:.3} s wall clock ({:.3} steps/s, {} threads)",
         s.duration, s.dt, s.steps, elapsed, steps_per_s, threads
     );
+    // The run flies whole steps: say so when they are not the duration asked for.
+    let flown = s.steps as f64 * s.dt;
+    if (flown - s.duration).abs() > 1e-9 * s.duration.max(s.dt) {
+        let _ = writeln!(
+            text,
+            "  note           {} steps of dt = {} s are {flown} s: the duration {} s is rounded to whole steps",
+            s.steps, s.dt, s.duration
+        );
+    }
     let _ = match (
         s.min_separation,
         s.min_separation_pair,

@@ -33,8 +33,11 @@ pub use conflict_bands::{
     absolute_bands, bands_of, decide_snapshot, snapshot_bands, world_bands, VehicleBands,
 };
 pub use desired::{bearing, ConstantTurn, Desired, DesiredController, PathFollowing, Waypoints};
-pub use error::{one_line, SimError};
-pub use files::{write_whole, DirLock, WholeFile, LOCK_FILE};
+pub use error::{echo, one_line, SimError, MAX_ECHO_CHARS, MAX_ERROR_CHARS};
+pub use files::{
+    read_input, remove_temp_files, write_whole, DirLock, StaleTemps, WholeFile, LOCK_FILE,
+    MAX_INPUT_BYTES, MAX_LINE_BYTES,
+};
 pub use generators::{DesiredPlan, Generator, GoalPoint, HeadingRule, VehiclePlan};
 pub use grid::Grid;
 pub use integrate::{advance, closest_approach_within_step, StepApproach, SWEEP_TOLERANCE};

@@ -105,9 +105,9 @@ pub struct VehicleSpec {
     pub desired: Option<DesiredSpec>,
 }
 
-/// A generator of vehicles.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+/// A generator of vehicles (deserialized through [`GeneratorFields`], so an error names the
+/// line and field of the bad value).
+#[derive(Clone, Debug)]
 pub enum GeneratorSpec {
     /// n vehicles evenly on a circle (Fig. 5: n = 6, radius 8, inward).
     Circle {
@@ -233,6 +233,201 @@ pub enum GeneratorSpec {
         /// Desired controller.
         desired: Option<DesiredSpec>,
     },
+}
+
+/// Every key a `[[generate]]` entry may hold, for any kind, each with its type. The
+/// entry is read into this flat table by the TOML parser itself, so a bad value is reported
+/// at its own line and column with its key (an internally tagged enum would buffer the
+/// entry first and report every error at line 1, column 1 without the key); the kind then
+/// picks and checks its keys ([`GeneratorSpec`]'s `Deserialize`).
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct GeneratorFields {
+    kind: Option<String>,
+    n: Option<Count>,
+    count: Option<Count>,
+    flows: Option<Count>,
+    per_flow: Option<Count>,
+    radius: Option<Positive>,
+    width: Option<Positive>,
+    height: Option<Positive>,
+    spacing: Option<Positive>,
+    distance: Option<Positive>,
+    separation: Option<Positive>,
+    neighbours: Option<Positive>,
+    range: Option<Positive>,
+    center: Option<[Finite; 2]>,
+    phase: Option<Finite>,
+    offset: Option<Finite>,
+    min_spacing: Option<NonNegative>,
+    jitter: Option<NonNegative>,
+    speed: Option<NonNegative>,
+    fast_speed: Option<NonNegative>,
+    slow_speed: Option<NonNegative>,
+    heading: Option<HeadingRule>,
+    desired: Option<DesiredSpec>,
+}
+
+/// The kinds of `[[generate]]` and the keys each takes (required ones first).
+const GENERATOR_KINDS: [(&str, &[&str], &[&str]); 8] = [
+    ("circle", &["n", "radius"], &["center", "phase", "speed", "desired"]),
+    (
+        "random_disc",
+        &["n", "radius"],
+        &["center", "min_spacing", "heading", "jitter", "speed", "desired"],
+    ),
+    (
+        "random_box",
+        &["n", "width", "height"],
+        &["center", "min_spacing", "heading", "speed", "desired"],
+    ),
+    (
+        "density",
+        &["count"],
+        &["neighbours", "range", "min_spacing", "speed", "desired"],
+    ),
+    (
+        "crossing_flows",
+        &["flows", "per_flow", "spacing", "distance"],
+        &["speed", "desired"],
+    ),
+    ("head_on", &["separation"], &["offset", "speed", "desired"]),
+    (
+        "overtaking",
+        &["separation", "fast_speed", "slow_speed"],
+        &["offset", "desired"],
+    ),
+    (
+        "random_conflicted",
+        &["n", "radius"],
+        &["jitter", "speed", "desired"],
+    ),
+];
+
+impl GeneratorFields {
+    /// The keys given, by name.
+    fn given(&self) -> Vec<&'static str> {
+        let mut keys = Vec::new();
+        macro_rules! given {
+            ($($f:ident),*) => {$( if self.$f.is_some() { keys.push(stringify!($f)); } )*};
+        }
+        given!(
+            n, count, flows, per_flow, radius, width, height, spacing, distance, separation,
+            neighbours, range, center, phase, offset, min_spacing, jitter, speed, fast_speed,
+            slow_speed, heading, desired
+        );
+        keys
+    }
+
+    fn into_spec(self) -> Result<GeneratorSpec, String> {
+        let Some(kind) = self.kind.clone() else {
+            return Err("missing field `kind`".into());
+        };
+        let Some(&(_, required, optional)) = GENERATOR_KINDS.iter().find(|k| k.0 == kind) else {
+            let names: Vec<String> = GENERATOR_KINDS.iter().map(|k| format!("`{}`", k.0)).collect();
+            return Err(format!(
+                "unknown kind {}, expected one of {}",
+                crate::error::echo(&kind),
+                names.join(", ")
+            ));
+        };
+        for key in self.given() {
+            if !required.contains(&key) && !optional.contains(&key) {
+                let keys: Vec<String> = (required.iter().chain(optional))
+                    .map(|k| format!("`{k}`"))
+                    .collect();
+                return Err(format!(
+                    "unknown field `{key}` for kind \"{kind}\", expected one of {}",
+                    keys.join(", ")
+                ));
+            }
+        }
+        macro_rules! req {
+            ($f:ident) => {{
+                let Some(v) = self.$f else {
+                    return Err(format!(
+                        "missing field `{}` (kind \"{kind}\")",
+                        stringify!($f)
+                    ));
+                };
+                v
+            }};
+        }
+        Ok(match kind.as_str() {
+            "circle" => GeneratorSpec::Circle {
+                n: req!(n),
+                radius: req!(radius),
+                center: self.center,
+                phase: self.phase,
+                speed: self.speed,
+                desired: self.desired,
+            },
+            "random_disc" => GeneratorSpec::RandomDisc {
+                n: req!(n),
+                radius: req!(radius),
+                center: self.center,
+                min_spacing: self.min_spacing,
+                heading: self.heading,
+                jitter: self.jitter,
+                speed: self.speed,
+                desired: self.desired,
+            },
+            "random_box" => GeneratorSpec::RandomBox {
+                n: req!(n),
+                width: req!(width),
+                height: req!(height),
+                center: self.center,
+                min_spacing: self.min_spacing,
+                heading: self.heading,
+                speed: self.speed,
+                desired: self.desired,
+            },
+            "density" => GeneratorSpec::Density {
+                count: req!(count),
+                neighbours: self.neighbours,
+                range: self.range,
+                min_spacing: self.min_spacing,
+                speed: self.speed,
+                desired: self.desired,
+            },
+            "crossing_flows" => GeneratorSpec::CrossingFlows {
+                flows: req!(flows),
+                per_flow: req!(per_flow),
+                spacing: req!(spacing),
+                distance: req!(distance),
+                speed: self.speed,
+                desired: self.desired,
+            },
+            "head_on" => GeneratorSpec::HeadOn {
+                separation: req!(separation),
+                offset: self.offset,
+                speed: self.speed,
+                desired: self.desired,
+            },
+            "overtaking" => GeneratorSpec::Overtaking {
+                separation: req!(separation),
+                fast_speed: req!(fast_speed),
+                slow_speed: req!(slow_speed),
+                offset: self.offset,
+                desired: self.desired,
+            },
+            _ => GeneratorSpec::RandomConflicted {
+                n: req!(n),
+                radius: req!(radius),
+                jitter: self.jitter,
+                speed: self.speed,
+                desired: self.desired,
+            },
+        })
+    }
+}
+
+impl<'de> Deserialize<'de> for GeneratorSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        GeneratorFields::deserialize(d)?
+            .into_spec()
+            .map_err(serde::de::Error::custom)
+    }
 }
 
 /// A scenario file, as written.
@@ -491,7 +686,7 @@ pub fn load_file<T>(
     path: &Path,
     parse: impl FnOnce(&str, &str) -> Result<T, SimError>,
 ) -> Result<T, SimError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SimError::file(path, e.to_string()))?;
+    let text = crate::files::read_input(path)?;
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())

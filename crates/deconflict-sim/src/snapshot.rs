@@ -7,7 +7,7 @@ use std::path::Path;
 use deconflict::VehicleState;
 
 use crate::desired::{ConstantTurn, Desired, PathFollowing};
-use crate::error::SimError;
+use crate::error::{echo, SimError, MAX_ECHO_CHARS};
 use crate::world::Vehicle;
 
 /// One row of a snapshot.
@@ -26,7 +26,7 @@ const OPTIONAL: &str = "u_desired";
 
 /// Reads a snapshot file; errors name the file, line and column.
 pub fn read_snapshot(path: &Path) -> Result<Vec<SnapshotRow>, SimError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SimError::file(path, e.to_string()))?;
+    let text = crate::files::read_input(path)?;
     parse_snapshot(&text).map_err(|m| SimError::file(path, m))
 }
 
@@ -45,14 +45,15 @@ pub fn parse_snapshot(text: &str) -> Result<Vec<SnapshotRow>, String> {
     for (k, h) in headers.iter().enumerate() {
         if let Some(pos) = REQUIRED.iter().position(|r| *r == h) {
             if columns[pos] != usize::MAX {
-                return Err(format!("line 1: column {h:?} appears twice"));
+                return Err(format!("line 1: column {} appears twice", echo(h)));
             }
             columns[pos] = k;
         } else if h == OPTIONAL {
             u_col = Some(k);
         } else {
             return Err(format!(
-                "line 1: unknown column {h:?} (expected id,x,y,heading,speed and optionally u_desired)"
+                "line 1: unknown column {} (expected id,x,y,heading,speed and optionally u_desired)",
+                echo(h)
             ));
         }
     }
@@ -71,16 +72,17 @@ pub fn parse_snapshot(text: &str) -> Result<Vec<SnapshotRow>, String> {
             let raw = record.get(col).unwrap_or("");
             let v: f64 = raw
                 .parse()
-                .map_err(|_| format!("line {line}: field {name}: {raw:?} is not a number"))?;
+                .map_err(|_| format!("line {line}: field {name}: {} is not a number", echo(raw)))?;
             if !v.is_finite() {
-                return Err(format!("line {line}: field {name}: {raw} is not finite"));
+                return Err(format!(
+                    "line {line}: field {name}: {} is not finite",
+                    unquoted(raw)
+                ));
             }
             Ok(v)
         };
         let raw_id = record.get(columns[0]).unwrap_or("");
-        let id: u32 = raw_id.parse().map_err(|_| {
-            format!("line {line}: field id: {raw_id:?} is not a non-negative integer")
-        })?;
+        let id = parse_id(raw_id).map_err(|m| format!("line {line}: field id: {m}"))?;
         if let Some(first) = ids.insert(id, line) {
             return Err(format!(
                 "line {line}: field id: duplicate id {id} (first on line {first})"
@@ -108,6 +110,40 @@ pub fn parse_snapshot(text: &str) -> Result<Vec<SnapshotRow>, String> {
         return Err("no vehicles (the file has a header but no rows)".into());
     }
     Ok(rows)
+}
+
+/// A vehicle id: an integer from 0 to `u32::MAX`; the error says which limit was passed.
+fn parse_id(raw: &str) -> Result<u32, String> {
+    if let Ok(id) = raw.parse::<u32>() {
+        return Ok(id);
+    }
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    let unsigned = raw.strip_prefix('+').unwrap_or(raw);
+    if digits(unsigned) {
+        Err(format!(
+            "{} exceeds the largest id {}",
+            unquoted(raw),
+            u32::MAX
+        ))
+    } else if raw.strip_prefix('-').is_some_and(digits) {
+        Err(format!("{} must be >= 0", unquoted(raw)))
+    } else {
+        Err(format!(
+            "{} is not an integer (ids are 0 to {})",
+            echo(raw),
+            u32::MAX
+        ))
+    }
+}
+
+/// A value that needs no quotes (a number), as an error repeats it: whole if short, else
+/// cut by [`echo`].
+fn unquoted(raw: &str) -> String {
+    if raw.chars().count() <= MAX_ECHO_CHARS {
+        raw.to_string()
+    } else {
+        echo(raw)
+    }
 }
 
 /// Vehicles for a snapshot: constant u_d where given, else the paper's path following.

@@ -28,7 +28,9 @@ pub struct Settings {
     pub params: Params,
     /// Time step Δt, s (> 0). Paper figures: 0.01.
     pub dt: f64,
-    /// Duration, s (≥ 0).
+    /// Duration, s: 0 (the initial state alone) or at least Δt. The run flies
+    /// round(duration / Δt) whole steps; the `deconflict run` summary says so when that is
+    /// not the duration.
     pub duration: f64,
     /// Sensing range R: `None` = everyone senses everyone (the paper).
     pub sensing_range: Option<f64>,
@@ -60,6 +62,17 @@ impl Settings {
                     format!("{r} must be finite and > 0"),
                 ));
             }
+        }
+        // The run flies round(duration / dt) steps of dt: a duration shorter than one step
+        // would be reported as flown but round to a step of another length (or to none).
+        if self.duration > 0.0 && self.duration < self.dt {
+            return Err(SimError::invalid(
+                "duration",
+                format!(
+                    "{} is shorter than one time step (dt = {}): give a duration of at least dt, or 0 for the initial state alone",
+                    self.duration, self.dt
+                ),
+            ));
         }
         let steps_f = (self.duration / self.dt).round();
         if steps_f > 1e9 {
