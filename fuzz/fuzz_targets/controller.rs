@@ -121,7 +121,9 @@ fn well_conditioned(own: &VehicleState, sensed: &[Sensed], p: &Params) -> bool {
     let mut edges = Vec::new();
     for (k, s) in sensed.iter().enumerate() {
         let o = s.state();
-        if !(moderate(o.position.x) && moderate(o.position.y) && o.speed <= 1e3) {
+        if !(moderate(o.position.x) && moderate(o.position.y) && o.speed <= 1e3)
+            || o.heading.abs() > 1e3
+        {
             return false;
         }
         if o.speed != 0.0 && !(1e-3..=1e3).contains(&(o.speed / own.speed)) {

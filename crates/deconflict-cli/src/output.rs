@@ -25,7 +25,12 @@ pub fn removed_note(removed: &[String]) -> String {
 fn report_stale(dir: &Path, stale: &StaleTemps) {
     let names = |paths: &[PathBuf]| {
         let mut text: Vec<String> = (paths.iter().take(3))
-            .map(|p| p.file_name().unwrap_or_default().to_string_lossy().into_owned())
+            .map(|p| {
+                p.file_name()
+                    .unwrap_or_default()
+                    .to_string_lossy()
+                    .into_owned()
+            })
             .collect();
         if paths.len() > 3 {
             text.push(format!("and {} more", paths.len() - 3));

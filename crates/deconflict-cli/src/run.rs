@@ -23,8 +23,22 @@ use crate::{one_line, print_out, thread_pool};
 pub const MAX_PLOTTED_VEHICLES: usize = 200;
 
 /// The largest output a run writes without `--allow-large-output`, bytes (10 GB), as
-/// estimated before it starts ([`output_estimate`]).
+/// estimated before it starts ([`output_estimate`]); the environment variable
+/// `DECONFLICT_OUTPUT_LIMIT` (bytes) sets another.
 pub const MAX_OUTPUT_BYTES: u64 = 10_000_000_000;
+
+/// [`MAX_OUTPUT_BYTES`], or `DECONFLICT_OUTPUT_LIMIT` when it is a whole number of bytes.
+fn output_limit() -> Result<u64> {
+    match std::env::var("DECONFLICT_OUTPUT_LIMIT") {
+        Err(_) => Ok(MAX_OUTPUT_BYTES),
+        Ok(v) => v.trim().parse().map_err(|_| {
+            anyhow::anyhow!(
+                "invalid DECONFLICT_OUTPUT_LIMIT: {} is not a whole number of bytes",
+                deconflict_sim::echo(&v)
+            )
+        }),
+    }
+}
 
 /// Bytes of one trajectory.csv row, for the estimate: a row of the shipped scenarios holds
 /// 90 to 130 (full-precision numbers).
@@ -202,8 +216,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
 /// [`CSV_ROW_BYTES`] per vehicle per written instant (every `record_every`-th, and the
 /// first), and the MCAP file, if asked for, at [`MCAP_VEHICLE_INSTANT_BYTES`].
 pub fn output_estimate(n: usize, steps: usize, record_every: usize, mcap: bool) -> u64 {
-    let per_instant = n as u64
-        * (CSV_ROW_BYTES + if mcap { MCAP_VEHICLE_INSTANT_BYTES } else { 0 });
+    let per_instant =
+        n as u64 * (CSV_ROW_BYTES + if mcap { MCAP_VEHICLE_INSTANT_BYTES } else { 0 });
     per_instant.saturating_mul((steps / record_every) as u64 + 1)
 }
 
@@ -215,7 +229,8 @@ fn check_output_size(world: &World, args: &RunArgs) -> Result<()> {
     let steps = world.total_steps();
     let mcap = args.mcap.is_some();
     let bytes = output_estimate(n, steps, args.record_every, mcap);
-    if bytes <= MAX_OUTPUT_BYTES || args.allow_large_output {
+    let limit = output_limit()?;
+    if bytes <= limit || args.allow_large_output {
         return Ok(());
     }
     let instants = (steps / args.record_every) as u64 + 1;
@@ -225,7 +240,7 @@ fn check_output_size(world: &World, args: &RunArgs) -> Result<()> {
         "trajectory.csv"
     };
     let per_instant = output_estimate(n, 0, 1, mcap);
-    let max_instants = MAX_OUTPUT_BYTES / per_instant.max(1);
+    let max_instants = limit / per_instant.max(1);
     let fix = if max_instants >= 2 {
         let k = (steps as u64).div_ceil(max_instants - 1).max(1);
         format!(
@@ -238,7 +253,7 @@ fn check_output_size(world: &World, args: &RunArgs) -> Result<()> {
     anyhow::bail!(
         "the run would write about {} to {files} ({n} vehicles x {instants} written instants), more than the limit of {}: {fix}, or pass --allow-large-output",
         size_text(bytes),
-        size_text(MAX_OUTPUT_BYTES)
+        size_text(limit)
     )
 }
 

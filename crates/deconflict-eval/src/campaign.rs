@@ -669,9 +669,13 @@ impl Campaign {
         // Every scenario of the campaign must build: fail now, not after an hour of runs.
         for (fi, f) in campaign.families.iter().enumerate() {
             for &n in &f.sizes {
-                campaign
+                let scenario = campaign
                     .scenario(fi, n, 0)
-                    .and_then(|s| s.vehicles())
+                    .map_err(|e| prefix(e, &format!("family {:?} at n = {n}", f.name)))?;
+                // dt and the family's duration (a duration below dt is refused).
+                (scenario.settings.validate()).map_err(|e| prefix(e, &format!("family[{fi}]")))?;
+                scenario
+                    .vehicles()
                     .map_err(|e| prefix(e, &format!("family {:?} at n = {n}", f.name)))?;
             }
         }

@@ -102,7 +102,10 @@ fn bounded(text: &str) -> String {
         match token.char_indices().nth(MAX_TOKEN_CHARS) {
             None => out.push_str(token),
             Some(_) => {
-                let cut = token.char_indices().nth(MAX_ECHO_CHARS).map_or(0, |(i, _)| i);
+                let cut = token
+                    .char_indices()
+                    .nth(MAX_ECHO_CHARS)
+                    .map_or(0, |(i, _)| i);
                 out.push_str(&token[..cut]);
                 out.push_str(&format!("…({} bytes)", token.len()));
             }
@@ -165,14 +168,24 @@ mod tests {
         let e = echo(&big);
         assert_eq!(e, format!("\"{}…\" (50000000 bytes)", "9".repeat(64)));
         assert_eq!(echo("abc"), "\"abc\"");
-        assert_eq!(echo(&"é".repeat(100)).chars().count(), 64 + 2 + " (200 bytes)".len() + 1);
+        assert_eq!(
+            echo(&"é".repeat(100)).chars().count(),
+            64 + 2 + " (200 bytes)".len() + 1
+        );
         let line = one_line(&format!("line 2: field x: {big} is not finite"));
         assert_eq!(
             line,
-            format!("line 2: field x: {}…(50000000 bytes) is not finite", "9".repeat(64))
+            format!(
+                "line 2: field x: {}…(50000000 bytes) is not finite",
+                "9".repeat(64)
+            )
         );
         let spaced = one_line(&format!("unknown variant \"{}\"", "a ".repeat(10_000)));
-        assert!(spaced.chars().count() <= MAX_ERROR_CHARS + 60, "{}", spaced.len());
+        assert!(
+            spaced.chars().count() <= MAX_ERROR_CHARS + 60,
+            "{}",
+            spaced.len()
+        );
         assert!(spaced.starts_with("unknown variant \"a a"), "{spaced}");
         assert!(spaced.contains("characters cut"), "{spaced}");
         // Short messages are unchanged.

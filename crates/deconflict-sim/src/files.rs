@@ -55,7 +55,10 @@ pub fn remove_temp_files() -> Vec<PathBuf> {
 enum Sink {
     File(File),
     #[cfg(test)]
-    Full { file: File, room: usize },
+    Full {
+        file: File,
+        room: usize,
+    },
 }
 
 impl Write for Sink {

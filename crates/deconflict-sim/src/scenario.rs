@@ -270,11 +270,22 @@ struct GeneratorFields {
 
 /// The kinds of `[[generate]]` and the keys each takes (required ones first).
 const GENERATOR_KINDS: [(&str, &[&str], &[&str]); 8] = [
-    ("circle", &["n", "radius"], &["center", "phase", "speed", "desired"]),
+    (
+        "circle",
+        &["n", "radius"],
+        &["center", "phase", "speed", "desired"],
+    ),
     (
         "random_disc",
         &["n", "radius"],
-        &["center", "min_spacing", "heading", "jitter", "speed", "desired"],
+        &[
+            "center",
+            "min_spacing",
+            "heading",
+            "jitter",
+            "speed",
+            "desired",
+        ],
     ),
     (
         "random_box",
@@ -312,9 +323,28 @@ impl GeneratorFields {
             ($($f:ident),*) => {$( if self.$f.is_some() { keys.push(stringify!($f)); } )*};
         }
         given!(
-            n, count, flows, per_flow, radius, width, height, spacing, distance, separation,
-            neighbours, range, center, phase, offset, min_spacing, jitter, speed, fast_speed,
-            slow_speed, heading, desired
+            n,
+            count,
+            flows,
+            per_flow,
+            radius,
+            width,
+            height,
+            spacing,
+            distance,
+            separation,
+            neighbours,
+            range,
+            center,
+            phase,
+            offset,
+            min_spacing,
+            jitter,
+            speed,
+            fast_speed,
+            slow_speed,
+            heading,
+            desired
         );
         keys
     }
@@ -324,7 +354,10 @@ impl GeneratorFields {
             return Err("missing field `kind`".into());
         };
         let Some(&(_, required, optional)) = GENERATOR_KINDS.iter().find(|k| k.0 == kind) else {
-            let names: Vec<String> = GENERATOR_KINDS.iter().map(|k| format!("`{}`", k.0)).collect();
+            let names: Vec<String> = GENERATOR_KINDS
+                .iter()
+                .map(|k| format!("`{}`", k.0))
+                .collect();
             return Err(format!(
                 "unknown kind {}, expected one of {}",
                 crate::error::echo(&kind),

@@ -48,7 +48,9 @@ fn assert_success(o: &Output) {
     );
 }
 
+mod bad_input_table;
 mod help;
+mod interruption;
 mod printed_scenarios;
 mod progress;
 mod replay;
