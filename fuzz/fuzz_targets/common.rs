@@ -1,17 +1,16 @@
 //! Shared checks of the parser targets.
 
-/// Longest error line accepted: an error echoes at most a bounded excerpt of the input
-/// (`deconflict_sim::MAX_ECHO` characters per value) beside its own words.
-pub const MAX_ERROR_LEN: usize = 1024;
+/// Longest error line accepted, characters: `one_line` cuts long values and lines.
+pub const MAX_ERROR_LEN: usize = deconflict_sim::MAX_ERROR_CHARS;
 
 /// The error a user sees: one line, of bounded length.
 pub fn check_error(message: &str) {
     let line = deconflict_sim::one_line(message);
     assert!(!line.contains('\n'), "more than one line: {line:?}");
     assert!(
-        line.len() <= MAX_ERROR_LEN,
-        "error line of {} bytes: {:?}",
-        line.len(),
+        line.chars().count() <= MAX_ERROR_LEN,
+        "error line of {} characters: {:?}",
+        line.chars().count(),
         &line[..line.char_indices().nth(200).map_or(line.len(), |(i, _)| i)]
     );
 }

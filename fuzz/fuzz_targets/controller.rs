@@ -187,10 +187,17 @@ fuzz_target!(|input: Input| {
     };
     assert!(valid, "invalid input accepted: {decision:?}");
     let u_max = p.u_max;
-    assert!(decision.u.is_finite() && decision.u.abs() <= u_max, "u = {} (u_max {u_max})", decision.u);
+    assert!(
+        decision.u.is_finite() && decision.u.abs() <= u_max,
+        "u = {} (u_max {u_max})",
+        decision.u
+    );
     assert!(decision.u_desired.is_finite(), "{decision:?}");
     let g = decision.gammas;
-    assert!(g.gamma_plus.is_finite() && g.gamma_minus.is_finite(), "{g:?}");
+    assert!(
+        g.gamma_plus.is_finite() && g.gamma_minus.is_finite(),
+        "{g:?}"
+    );
 
     // The own entry inside a shared list is skipped: the same bits.
     let slot = usize::from(input.shared_slot).min(sensed.len());
@@ -211,7 +218,10 @@ fuzz_target!(|input: Input| {
         let tie = matches!(r.situation, Situation::Conflict { .. })
             && (r.gamma_plus - r.gamma_minus).abs() < 1e-6;
         if !tie {
-            assert_eq!(g.situation, r.situation, "fast {g:?} reference {r:?} input {input:?}");
+            assert_eq!(
+                g.situation, r.situation,
+                "fast {g:?} reference {r:?} input {input:?}"
+            );
             if r.situation != Situation::Surrounded {
                 assert!(
                     (g.gamma_plus - r.gamma_plus).abs() <= TOLERANCE

@@ -31,7 +31,10 @@ fuzz_target!(|data: &[u8]| {
             Ok(bands) => {
                 assert_eq!(bands.len(), rows.len());
                 for b in &bands {
-                    assert!(b.gamma_plus.is_finite() && b.gamma_minus.is_finite(), "{b:?}");
+                    assert!(
+                        b.gamma_plus.is_finite() && b.gamma_minus.is_finite(),
+                        "{b:?}"
+                    );
                     assert!(b.u.is_finite() && b.u.abs() <= 1.0, "{b:?}");
                     for &(lo, hi) in &b.bands {
                         assert!(lo.is_finite() && hi.is_finite() && lo <= hi, "{b:?}");

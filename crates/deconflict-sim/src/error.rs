@@ -118,13 +118,16 @@ fn bounded(text: &str) -> String {
     if chars <= MAX_ERROR_CHARS {
         return out;
     }
-    let head = MAX_ERROR_CHARS * 6 / 10;
-    let tail = MAX_ERROR_CHARS * 3 / 10;
+    // " … (N characters cut) … " with N's digits bounded by those of `chars`.
+    let marker = |cut: usize| format!(" … ({cut} characters cut) … ");
+    let room = MAX_ERROR_CHARS - marker(chars).chars().count();
+    let tail = room * 3 / 10;
+    let head = room - tail;
     let at = |k: usize| out.char_indices().nth(k).map_or(out.len(), |(i, _)| i);
     format!(
-        "{} … ({} characters cut) … {}",
+        "{}{}{}",
         &out[..at(head)],
-        chars - head - tail,
+        marker(chars - head - tail),
         &out[at(chars - tail)..]
     )
 }
@@ -182,12 +185,37 @@ mod tests {
         );
         let spaced = one_line(&format!("unknown variant \"{}\"", "a ".repeat(10_000)));
         assert!(
-            spaced.chars().count() <= MAX_ERROR_CHARS + 60,
+            spaced.chars().count() <= MAX_ERROR_CHARS,
             "{}",
             spaced.len()
         );
         assert!(spaced.starts_with("unknown variant \"a a"), "{spaced}");
         assert!(spaced.contains("characters cut"), "{spaced}");
+        // Found by the scenario_toml fuzzer: a long line of short tokens and multi-byte
+        // characters (a TOML excerpt) gave 1027 bytes; the cut counts characters, and its
+        // marker is inside the bound.
+        for len in [
+            MAX_ERROR_CHARS - 1,
+            MAX_ERROR_CHARS,
+            MAX_ERROR_CHARS + 1,
+            5000,
+            123_456,
+        ] {
+            let text: String = "ig. 5–6 of\u{feff} ".chars().cycle().take(len).collect();
+            let line = one_line(&format!(
+                "TOML parse error at line 1\n1 | {text}\n  | ^\nbad"
+            ));
+            assert!(
+                line.chars().count() <= MAX_ERROR_CHARS,
+                "{len}: {}",
+                line.chars().count()
+            );
+            assert!(
+                line.starts_with("TOML parse error at line 1 (`ig. 5–6"),
+                "{line}"
+            );
+            assert!(line.ends_with("bad"), "{line}");
+        }
         // Short messages are unchanged.
         let short = "line 3: field speed: -1 must be >= 0";
         assert_eq!(one_line(short), short);
