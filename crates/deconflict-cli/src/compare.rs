@@ -92,11 +92,23 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
     if curves.is_some() {
         written.push(args.out.join(ROBUSTNESS_FILE));
     }
+    let mut removed = Vec::new();
     if !args.no_plots {
         written.extend(figures(comparison_figures(&summary), &args.out)?);
         if let Some(c) = &curves {
             written.extend(figures(c.figures(), &args.out)?);
         }
+    } else {
+        // Figures of earlier results in DIR would not match the rows just summarised.
+        let mut drawn = comparison_figures(&summary);
+        if let Some(c) = &curves {
+            drawn.extend(c.figures());
+        }
+        let stale: Vec<String> = drawn
+            .iter()
+            .flat_map(|f| [format!("{}.svg", f.stem), format!("{}.png", f.stem)])
+            .collect();
+        removed = OutDir::create(&args.out)?.remove_stale(&stale)?;
     }
     let mut text = format!(
         "campaign {:?}: {note}; {} of {} runs in {} ({:.1} s)\n",
@@ -108,6 +120,12 @@ pub fn compare(args: &CompareArgs) -> Result<()> {
     );
     for p in written {
         text.push_str(&format!("wrote {}\n", p.display()));
+    }
+    if !removed.is_empty() {
+        text.push_str(&format!(
+            "removed the earlier {} (--no-plots: not of these results)\n",
+            removed.join(", ")
+        ));
     }
     print_out(&text);
     Ok(())
