@@ -4,13 +4,16 @@ use std::io::Write;
 
 use anyhow::{Context, Result};
 use deconflict::{Params, Saturation};
-use deconflict_sim::{push_f64, read_snapshot, snapshot_bands, VehicleBands};
+use deconflict_sim::{push_f64, read_snapshot, snapshot_bands, snapshot_premises, VehicleBands};
 
 use crate::cli::BandsArgs;
 use crate::one_line;
 
 /// The header of the output.
 pub const HEADER: &str = "id,in_conflict,gamma_plus,gamma_minus,u,bands";
+
+/// The columns `--monitor` appends (the guarantee monitor, docs/guarantees.md).
+pub const MONITOR_COLUMNS: &str = "theorem1,theorem2,conflicts";
 
 /// Runs `deconflict bands`, writing to `out`.
 pub fn bands(args: &BandsArgs, out: &mut impl Write) -> Result<()> {
@@ -28,11 +31,33 @@ pub fn bands(args: &BandsArgs, out: &mut impl Write) -> Result<()> {
     let result = snapshot_bands(&rows, params, args.sensing_range).map_err(|e| {
         anyhow::anyhow!("{}: {}", args.snapshot.display(), one_line(&e.to_string()))
     })?;
+    let premises = if args.monitor {
+        let p = snapshot_premises(&rows, params, args.sensing_range, args.dt).map_err(|e| {
+            anyhow::anyhow!("{}: {}", args.snapshot.display(), one_line(&e.to_string()))
+        })?;
+        Some(p)
+    } else {
+        None
+    };
     let mut text = String::with_capacity(64 * (result.len() + 1));
     text.push_str(HEADER);
+    if premises.is_some() {
+        text.push(',');
+        text.push_str(MONITOR_COLUMNS);
+    }
     text.push('\n');
-    for v in &result {
+    for (k, v) in result.iter().enumerate() {
         row(&mut text, v);
+        if let Some(p) = premises.as_ref().map(|p| &p[k]) {
+            // The row ends in a newline: the monitor's columns go before it.
+            text.pop();
+            text.push_str(&format!(
+                ",{},{},{}\n",
+                p.theorem1(),
+                p.theorem2(),
+                p.conflicts
+            ));
+        }
     }
     out.write_all(text.as_bytes())?;
     out.flush()?;

@@ -61,6 +61,9 @@ pub enum Command {
     /// Monte Carlo comparison: the paper's law, deconflict-live, ORCA, a CBF filter, heading bands, none
     #[command(after_help = COMPARE_AFTER_HELP)]
     Compare(CompareArgs),
+    /// Random encounters at scale against Theorem 1 or 2: losses and the 95 % upper bound
+    #[command(after_help = ENCOUNTERS_AFTER_HELP)]
+    Encounters(EncountersArgs),
     /// Print a command's help, or a file format: scenario, campaign, snapshot
     Help(HelpArgs),
 }
@@ -190,6 +193,11 @@ pub struct RunArgs {
     #[arg(long)]
     pub no_replay: bool,
 
+    /// Run the guarantee monitor (docs/guarantees.md): metrics.json gains
+    /// guarantee_time_fraction, trajectory.csv the columns theorem1,theorem2,conflicts
+    #[arg(long)]
+    pub monitor: bool,
+
     /// Draw only these vehicles in controls.svg/.png: ids and ranges, e.g. 0,3,5 or 0-9
     #[arg(long, value_name = "IDS")]
     pub vehicles: Option<crate::vehicle_select::VehicleSelection>,
@@ -254,6 +262,15 @@ pub struct BandsArgs {
     /// Sensing range, units [default: everyone senses everyone]
     #[arg(long, value_name = "UNITS", value_parser = positive, allow_negative_numbers = true)]
     pub sensing_range: Option<f64>,
+
+    /// Append the guarantee monitor's columns theorem1,theorem2,conflicts (docs/guarantees.md)
+    #[arg(long)]
+    pub monitor: bool,
+
+    /// Control step for the monitor's discrete-time premise, s (without it: continuous time)
+    #[arg(long, value_name = "SECONDS", value_parser = positive, allow_negative_numbers = true,
+          requires = "monitor")]
+    pub dt: Option<f64>,
 }
 
 /// Arguments of `deconflict reproduce`.
@@ -375,6 +392,75 @@ pub struct CompareArgs {
     /// Do not draw the figures
     #[arg(long)]
     pub no_plots: bool,
+
+    #[command(flatten)]
+    pub threads: ThreadArgs,
+}
+
+/// Details for `deconflict encounters --help`.
+pub const ENCOUNTERS_AFTER_HELP: &str = "\
+Draws N random encounters that satisfy a theorem's premise and flies each with the paper's law
+(the paper's parameters, each vehicle following a straight path, eq. (43)) until it is
+resolved (every pair conflict-free and separating) or a time bound, checking separation
+between samples too. Theorem 2: two vehicles at least d_min (eq. (40)) apart, every bearing
+and heading, drawn in conflict. Theorem 1: 2-5 vehicles from a conflict-free start whose paths
+cross. Writes into DIR (docs/guarantees.md):
+  encounters.json   count, losses, loss_rate_upper_95 (exact one-sided 95% Clopper-Pearson),
+                    losses while the guarantee monitor said the premises held, closest approach
+  blocks.csv        one row per block of 1000 encounters, in block order
+  losses.csv        one row per loss of separation
+  config.json, shard.txt   what DIR holds (checked when resuming)
+
+Deterministic: the same options give the same bytes for any --threads. Interrupted? Run the
+same command again: finished blocks are skipped. Several machines (or a Slurm array,
+scripts/slurm/): `--shard i/n` into one DIR each, then `deconflict encounters --merge DIR...
+--out DIR` (the same bytes as an unsharded run).";
+
+/// Arguments of `deconflict encounters`.
+#[derive(Debug, Args)]
+pub struct EncountersArgs {
+    /// Which theorem's premise the encounters satisfy: 1 or 2
+    #[arg(long, value_name = "1|2", required_unless_present = "merge")]
+    pub theorem: Option<deconflict_eval::Theorem>,
+
+    /// Number of encounters
+    #[arg(long, value_name = "N", default_value_t = 1000,
+          value_parser = RangedU64ValueParser::<u64>::new().range(1..=1_000_000_000_000))]
+    pub count: u64,
+
+    /// Output directory (created if missing; an existing one is resumed)
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+
+    /// Control and integration step, s (the paper's figures: 0.01)
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.01, value_parser = positive,
+          allow_negative_numbers = true)]
+    pub dt: f64,
+
+    /// ε of eq. (27), rad
+    #[arg(long, value_name = "RAD", default_value_t = 0.1, value_parser = positive,
+          allow_negative_numbers = true)]
+    pub eps: f64,
+
+    /// Speeds: equal (v = 1, the theorems' assumption) or unequal (0.5-2, a separate class)
+    #[arg(long, value_name = "equal|unequal", default_value = "equal")]
+    pub speeds: deconflict_eval::Speeds,
+
+    /// Widen ε to at least 4 u_max Δt (the discrete-time bound, docs/guarantees.md)
+    #[arg(long)]
+    pub dt_margin: bool,
+
+    /// Seed of the draws
+    #[arg(long, value_name = "SEED", default_value_t = 1)]
+    pub seed: u64,
+
+    /// Run only shard i of n: the blocks of 1000 encounters whose index is i-1 modulo n
+    #[arg(long, value_name = "i/n", conflicts_with = "merge")]
+    pub shard: Option<Shard>,
+
+    /// Merge these encounter directories (e.g. shards) into --out
+    #[arg(long, value_name = "DIR", num_args = 1..)]
+    pub merge: Vec<PathBuf>,
 
     #[command(flatten)]
     pub threads: ThreadArgs,

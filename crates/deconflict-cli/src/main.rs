@@ -8,6 +8,7 @@ mod bands;
 mod bench;
 mod cli;
 mod compare;
+mod encounters;
 mod figures;
 mod help;
 #[cfg(feature = "mcap")]
@@ -51,6 +52,7 @@ fn main() -> ExitCode {
         Command::Reproduce(args) => reproduce::reproduce(args),
         Command::Bench(args) => bench::bench(args),
         Command::Compare(args) => compare::compare(args),
+        Command::Encounters(args) => encounters::encounters(args),
         Command::Help(args) => help::help(args),
     };
     match result {

@@ -7,7 +7,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use deconflict::Params;
 use deconflict_sim::{
-    read_snapshot, snapshot_vehicles, MethodOptions, Recording, RunSummary, Scenario, Settings,
+    read_snapshot, snapshot_vehicles, GuaranteeMonitor, MethodOptions, Recording, RunSummary, Scenario, Settings,
     SimError, TrajectoryCsv, World, LIVE_LAW,
 };
 
@@ -58,8 +58,13 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let out = OutDir::create(&args.out)?;
     let csv_file = out.pending("trajectory.csv")?;
     let csv_path = csv_file.path().to_path_buf();
-    let mut csv = TrajectoryCsv::new(csv_file, args.record_every)
-        .with_context(|| format!("{}: cannot write", csv_path.display()))?;
+    let mut monitor = args.monitor.then(GuaranteeMonitor::new);
+    let mut csv = if args.monitor {
+        TrajectoryCsv::with_monitor(csv_file, args.record_every)
+    } else {
+        TrajectoryCsv::new(csv_file, args.record_every)
+    }
+    .with_context(|| format!("{}: cannot write", csv_path.display()))?;
     let mut rec = Recording::new(&world, figures::plot_stride(&world));
     let mut replay = replay::recorder(&world, args.no_replay, args.record_every);
 
@@ -69,7 +74,14 @@ pub fn run(args: &RunArgs) -> Result<()> {
     pool.install(|| {
         world.run(|w| {
             progress.inc(1);
-            csv.observe(w).map_err(|source| SimError::Io {
+            let written = match monitor.as_mut() {
+                Some(m) => {
+                    m.observe(w)?;
+                    csv.observe_monitored(w, m.premises())
+                }
+                None => csv.observe(w),
+            };
+            written.map_err(|source| SimError::Io {
                 path: csv_path.clone(),
                 source,
             })?;
@@ -93,7 +105,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
     csv.finish()
         .with_context(|| format!("{}: cannot write", csv_path.display()))?
         .commit()?;
-    let summary = RunSummary::of(&world, &name);
+    let mut summary = RunSummary::of(&world, &name);
+    summary.guarantee_time_fraction = monitor.as_ref().map(GuaranteeMonitor::fractions);
     out.write("metrics.json", summary.to_json().as_bytes())?;
 
     let mut figures_note = String::new();

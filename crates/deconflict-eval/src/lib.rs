@@ -10,6 +10,7 @@
 
 pub mod bench;
 mod campaign;
+mod encounters;
 mod figure_data;
 mod paper;
 mod results;
@@ -21,6 +22,11 @@ pub use campaign::{
     MethodKind, RunSpec, VariantSpec, BUILT_IN_METHODS,
 };
 pub use deconflict_baselines::registry;
+pub use encounters::{
+    clopper_pearson_upper, merge_encounters, run_encounters, BlockRow, EncounterOutcome,
+    EncounterSpec, EncounterSummary, LossRow, Speeds, Theorem, BLOCK, BLOCKS_FILE,
+    ENCOUNTERS_FILE, ENCOUNTER_CONFIG_FILE, LOSSES_FILE,
+};
 pub use figure_data::{
     comparison_figures, ecdf_points, FigureData, PanelData, PointData, SeriesData, SeriesKind,
 };

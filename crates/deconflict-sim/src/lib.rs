@@ -19,6 +19,7 @@ mod integrate;
 mod live_spec;
 mod methods;
 mod metrics;
+mod monitor;
 mod numbers;
 mod policy;
 mod record;
@@ -30,7 +31,8 @@ mod vehicle;
 mod world;
 
 pub use conflict_bands::{
-    absolute_bands, bands_of, decide_snapshot, snapshot_bands, world_bands, VehicleBands,
+    absolute_bands, bands_of, decide_snapshot, snapshot_bands, snapshot_premises, world_bands,
+    VehicleBands,
 };
 pub use desired::{bearing, ConstantTurn, Desired, DesiredController, PathFollowing, Waypoints};
 pub use error::{one_line, SimError};
@@ -43,6 +45,7 @@ pub use methods::{
     Method, MethodOption, MethodOptions, OptionRange, OptionValues, Registry, ASYMMETRIC_LAW,
     LIVE_LAW, NO_AVOIDANCE, PAPER_LAW, RIGHT_FRACTION,
 };
+pub use monitor::{GuaranteeFractions, GuaranteeMonitor};
 pub use metrics::{Collisions, Metrics, MinSeparation, PairObservation, VehicleMetrics};
 pub use numbers::{Count, Finite, NonNegative, Positive};
 pub use policy::{

@@ -136,6 +136,11 @@ impl<W: Write> TrajectoryCsv<W> {
     pub const HEADER: &'static str =
         "t,id,x,y,heading,u,u_desired,gamma_plus,gamma_minus,in_conflict";
 
+    /// The guarantee monitor's columns, appended by [`TrajectoryCsv::with_monitor`]:
+    /// Theorem 1's and Theorem 2's premises held (true/false) and the number of sensed
+    /// vehicles in conflict ([`deconflict::Premises`]).
+    pub const MONITOR_COLUMNS: &'static str = "theorem1,theorem2,conflicts";
+
     /// Writes the header to `out`; [`TrajectoryCsv::observe`] then writes every `every`-th
     /// instant (0 is taken as 1).
     pub fn new(mut out: W, every: usize) -> io::Result<Self> {
@@ -148,17 +153,59 @@ impl<W: Write> TrajectoryCsv<W> {
         })
     }
 
+    /// As [`TrajectoryCsv::new`] with the monitor's columns
+    /// ([`TrajectoryCsv::MONITOR_COLUMNS`]) after the others; write instants with
+    /// [`TrajectoryCsv::observe_monitored`].
+    pub fn with_monitor(mut out: W, every: usize) -> io::Result<Self> {
+        writeln!(out, "{},{}", Self::HEADER, Self::MONITOR_COLUMNS)?;
+        Ok(TrajectoryCsv {
+            out,
+            line: String::new(),
+            every: every.max(1),
+            rows: 0,
+        })
+    }
+
     /// Writes the world's current instant if its index is a multiple of `every`.
     pub fn observe(&mut self, world: &World) -> io::Result<()> {
+        self.write_instant(world, None)
+    }
+
+    /// [`TrajectoryCsv::observe`] with the monitor's columns from `premises` (one per
+    /// vehicle, in world order: [`GuaranteeMonitor::premises`](crate::GuaranteeMonitor::premises)).
+    pub fn observe_monitored(
+        &mut self,
+        world: &World,
+        premises: &[deconflict::Premises],
+    ) -> io::Result<()> {
+        if premises.len() != world.vehicles().len() {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                format!(
+                    "{} premises for {} vehicles",
+                    premises.len(),
+                    world.vehicles().len()
+                ),
+            ));
+        }
+        self.write_instant(world, Some(premises))
+    }
+
+    fn write_instant(
+        &mut self,
+        world: &World,
+        premises: Option<&[deconflict::Premises]>,
+    ) -> io::Result<()> {
         if !world.step_index().is_multiple_of(self.every) {
             return Ok(());
         }
         let t = world.time();
-        for ((v, s), step) in world
+        for (k, ((v, s), step)) in world
             .vehicles()
             .iter()
             .zip(world.states())
             .zip(world.steps())
+            .enumerate()
         {
             let c = &step.command;
             let line = &mut self.line;
@@ -177,7 +224,11 @@ impl<W: Write> TrajectoryCsv<W> {
                 line.push(',');
                 push_f64(line, x);
             }
-            line.push_str(if c.in_conflict { ",true\n" } else { ",false\n" });
+            line.push_str(if c.in_conflict { ",true" } else { ",false" });
+            if let Some(p) = premises.map(|p| &p[k]) {
+                let _ = write!(line, ",{},{},{}", p.theorem1(), p.theorem2(), p.conflicts);
+            }
+            line.push('\n');
             self.out.write_all(line.as_bytes())?;
             self.rows += 1;
         }
@@ -290,6 +341,10 @@ pub struct RunSummary {
     pub vehicle_means: VehicleMeans,
     /// Warnings about the initial configuration.
     pub warnings: Vec<String>,
+    /// Fractions of vehicle-time under each theorem's premises (the guarantee monitor,
+    /// `docs/guarantees.md`); present only when the monitor ran (`run --monitor`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub guarantee_time_fraction: Option<crate::monitor::GuaranteeFractions>,
 }
 
 impl RunSummary {
@@ -342,6 +397,7 @@ impl RunSummary {
             },
             vehicle_means: VehicleMeans::of(m.vehicles()),
             warnings: world.warnings().to_vec(),
+            guarantee_time_fraction: None,
         }
     }
 

@@ -2,4 +2,5 @@
 //! resuming and merging, and every committed campaign file.
 
 mod compare;
+mod encounters;
 mod methods;

@@ -15,6 +15,7 @@ mod control_function;
 mod gammas;
 mod hot_path;
 mod live;
+mod monitor;
 mod robustness;
 mod symmetry;
 mod validation;
