@@ -193,6 +193,11 @@ pub struct RunArgs {
     #[arg(long)]
     pub no_replay: bool,
 
+    /// Widen ε to at least 4 u_max Δt, so that Δt is within the discrete-time bound of
+    /// Theorems 1-2 (docs/guarantees.md)
+    #[arg(long)]
+    pub dt_margin: bool,
+
     /// Run the guarantee monitor (docs/guarantees.md): metrics.json gains
     /// guarantee_time_fraction, trajectory.csv the columns theorem1,theorem2,conflicts
     #[arg(long)]

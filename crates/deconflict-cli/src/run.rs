@@ -204,6 +204,9 @@ fn load_scenario(path: &Path, args: &RunArgs) -> Result<Loaded> {
     }
     let before = s.params;
     s.params = law_params(&args.law, s.params)?;
+    if args.dt_margin {
+        s.params = deconflict::dt_margin_params(&s.params, s.dt).context("--dt-margin")?;
+    }
     let was_live = scenario.method == LIVE_LAW;
     if let Some(name) = &args.policy {
         let method = methods
@@ -238,10 +241,14 @@ fn load_scenario(path: &Path, args: &RunArgs) -> Result<Loaded> {
 
 fn load_snapshot(path: &Path, args: &RunArgs) -> Result<Loaded> {
     let rows = read_snapshot(path).map_err(|e| anyhow::anyhow!(one_line(&e.to_string())))?;
-    let params = law_params(&args.law, Params::default())?;
+    let mut params = law_params(&args.law, Params::default())?;
+    let dt = args.dt.unwrap_or(0.01);
+    if args.dt_margin {
+        params = deconflict::dt_margin_params(&params, dt).context("--dt-margin")?;
+    }
     let settings = Settings {
         params,
-        dt: args.dt.unwrap_or(0.01),
+        dt,
         duration: args.duration.unwrap_or(20.0),
         sensing_range: args.sensing_range,
     };

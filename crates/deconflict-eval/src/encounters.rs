@@ -157,16 +157,16 @@ impl EncounterSpec {
     /// The controller's parameters: the paper's (Sec. V) with this ε, widened by
     /// `dt_margin`.
     pub fn params(&self) -> Result<Params, SimError> {
-        let mut params = Params {
+        let params = Params {
             epsilon: self.epsilon,
             ..Params::default()
-        };
-        if self.dt_margin {
-            params.epsilon = params.epsilon.max(4.0 * params.u_max * self.dt);
         }
-        params
-            .validated()
-            .map_err(|e| SimError::law("epsilon", e))
+        .validated()
+        .map_err(|e| SimError::law("epsilon", e))?;
+        if !self.dt_margin {
+            return Ok(params);
+        }
+        deconflict::dt_margin_params(&params, self.dt).map_err(|e| SimError::law("dt_margin", e))
     }
 
     /// Number of blocks.

@@ -12,7 +12,8 @@
 //! within the sensing range), with its d_sep to each and the world's Δt
 //! ([`deconflict::premises`]). Both theorems assume every vehicle flies the paper's law (or,
 //! at worst, holds a zero turn rate): under another policy, and for a non-cooperative
-//! vehicle, every premise is reported as not holding.
+//! vehicle or one that senses a non-cooperative vehicle, every premise is reported as not
+//! holding.
 
 use deconflict::{premises, Premises, Sensed, Sensing};
 use serde::Serialize;
@@ -102,6 +103,12 @@ impl GuaranteeMonitor {
                     });
                     ids.sort_unstable();
                 }
+            }
+            // A non-cooperative neighbour may turn at will: outside both theorems (they allow
+            // only vehicles flying the law or a zero turn rate).
+            if ids.iter().any(|&j| !vehicles[j].cooperative) {
+                self.current.push(NONE_HOLD);
+                continue;
             }
             let radius = vehicles[i].radius;
             list.extend(

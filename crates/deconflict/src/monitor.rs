@@ -111,6 +111,23 @@ pub fn discrete_step_bound(params: &Params) -> Result<f64, Error> {
     Ok(eps / (4.0 * u_max))
 }
 
+/// The discrete-time margin as an option: `params` with ε widened to at least 4 u_max Δt,
+/// the smallest ε for which `dt` is within [`discrete_step_bound`] (unchanged when it already
+/// is). The measurements behind it are in `docs/guarantees.md`: without it losses of
+/// separation appear from Δt ≈ ε/u_max on; with it none in the same encounters.
+///
+/// A wider ε lowers the law's gain (Sec. IV-C: slower, smoother avoidance, more robust to
+/// delay) and starts avoidance earlier; it never changes the cones or d_sep.
+///
+/// Errors: invalid `params`, a non-finite or non-positive `dt`.
+pub fn dt_margin_params(params: &Params, dt: f64) -> Result<Params, Error> {
+    params.validate()?;
+    let dt = check("dt", dt, |d| d > 0.0, "dt > 0")?;
+    let epsilon = params.epsilon.max(4.0 * params.u_max * dt);
+    check("epsilon", epsilon, |e| e.is_finite(), "finite")?;
+    Ok(Params { epsilon, ..*params })
+}
+
 /// Which premises hold for `own` given what it senses, with control step `dt` (s; `None`
 /// for continuous time). Uses the sensed vehicles' d_sep and `params.u_max` for d_min.
 ///

@@ -48,6 +48,7 @@ fn assert_success(o: &Output) {
     );
 }
 
+mod guarantees;
 mod help;
 mod printed_scenarios;
 mod progress;

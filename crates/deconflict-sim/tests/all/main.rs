@@ -8,6 +8,7 @@ mod determinism;
 mod generators;
 mod live;
 mod metrics;
+mod monitor;
 mod paper;
 mod robustness;
 mod theorems;
