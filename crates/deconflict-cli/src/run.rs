@@ -7,8 +7,8 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use deconflict::Params;
 use deconflict_sim::{
-    read_snapshot, snapshot_vehicles, GuaranteeMonitor, MethodOptions, Recording, RunSummary, Scenario, Settings,
-    SimError, TrajectoryCsv, World, LIVE_LAW,
+    read_snapshot, snapshot_vehicles, GuaranteeMonitor, MethodOptions, Recording, RunSummary,
+    Scenario, Settings, SimError, TrajectoryCsv, World, LIVE_LAW,
 };
 
 use crate::cli::{LawArgs, RunArgs};

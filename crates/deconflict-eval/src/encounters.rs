@@ -39,8 +39,8 @@ use std::path::{Path, PathBuf};
 use deconflict::pair::Relative;
 use deconflict::{premises, Controller, Params, Sensed, Sensing, Vec2, VehicleState};
 use deconflict_sim::{
-    advance, closest_approach_within_step, write_whole, DesiredController, DirLock,
-    PathFollowing, SimError, SplitMix64,
+    advance, closest_approach_within_step, write_whole, DesiredController, DirLock, PathFollowing,
+    SimError, SplitMix64,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -292,10 +292,7 @@ fn draw(spec: &EncounterSpec, params: &Params, index: u64) -> Drawn {
                     heading: rng.range(0.0, tau),
                     speed: speed(&mut rng, spec.speeds),
                 };
-                if members
-                    .iter()
-                    .any(|m| conflicted(&m.state, &state, d_sep))
-                {
+                if members.iter().any(|m| conflicted(&m.state, &state, d_sep)) {
                     continue;
                 }
                 let aim = point(&mut rng, radius / 3.0);
@@ -395,8 +392,8 @@ fn simulate(
     };
     sense(&s.states, &mut s.sensed);
     let premise_at_start = monitor_holds(spec.theorem, &s.states, &s.sensed, params, dt)?;
-    let started_in_conflict = (0..n)
-        .any(|i| (i + 1..n).any(|j| conflicted(&s.states[i], &s.states[j], d_sep)));
+    let started_in_conflict =
+        (0..n).any(|i| (i + 1..n).any(|j| conflicted(&s.states[i], &s.states[j], d_sep)));
     let total = (spec.horizon(drawn.radius) / dt).ceil() as u64;
     let dt_within_bound = dt <= deconflict::discrete_step_bound(params).unwrap_or(0.0);
     let mut min_separation = f64::INFINITY;
@@ -443,8 +440,8 @@ fn simulate(
                 if d - (a.speed + b.speed) * dt >= min_separation.min(d_sep) {
                     continue;
                 }
-                let end = (advance(b, s.u[j], dt).position - advance(a, s.u[i], dt).position)
-                    .length();
+                let end =
+                    (advance(b, s.u[j], dt).position - advance(a, s.u[i], dt).position).length();
                 let inside = closest_approach_within_step(a, s.u[i], b, s.u[j], dt)
                     .map_or(end, |h| h.distance.min(end));
                 min_separation = min_separation.min(inside);
@@ -806,7 +803,10 @@ fn prepare(
             if held.trim() != shard_text {
                 return Err(SimError::file(
                     &shard,
-                    format!("this directory holds shard {:?}, not {shard_text:?}", held.trim()),
+                    format!(
+                        "this directory holds shard {:?}, not {shard_text:?}",
+                        held.trim()
+                    ),
                 ));
             }
         }
@@ -822,7 +822,10 @@ fn prepare(
     // there, and the losses of kept blocks.
     let mut kept = Vec::new();
     for b in blocks {
-        let have = losses.iter().filter(|l| l.encounter / BLOCK == b.block).count() as u64;
+        let have = losses
+            .iter()
+            .filter(|l| l.encounter / BLOCK == b.block)
+            .count() as u64;
         if have == b.losses {
             kept.push(b);
         }
@@ -945,7 +948,10 @@ pub fn merge_encounters(inputs: &[PathBuf], out: &Path) -> Result<EncounterSumma
         if other != text {
             return Err(SimError::file(
                 dir.join(ENCOUNTER_CONFIG_FILE),
-                format!("differs from {}", first.join(ENCOUNTER_CONFIG_FILE).display()),
+                format!(
+                    "differs from {}",
+                    first.join(ENCOUNTER_CONFIG_FILE).display()
+                ),
             ));
         }
         let path = dir.join(BLOCKS_FILE);
@@ -953,7 +959,10 @@ pub fn merge_encounters(inputs: &[PathBuf], out: &Path) -> Result<EncounterSumma
             if blocks.get(&b.block).is_some_and(|x| *x != b) {
                 return Err(SimError::file(
                     &path,
-                    format!("block {} differs from the same block in another input", b.block),
+                    format!(
+                        "block {} differs from the same block in another input",
+                        b.block
+                    ),
                 ));
             }
             blocks.insert(b.block, b);

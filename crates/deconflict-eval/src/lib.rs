@@ -24,8 +24,8 @@ pub use campaign::{
 pub use deconflict_baselines::registry;
 pub use encounters::{
     clopper_pearson_upper, merge_encounters, run_encounters, BlockRow, EncounterOutcome,
-    EncounterSpec, EncounterSummary, LossRow, Speeds, Theorem, BLOCK, BLOCKS_FILE,
-    ENCOUNTERS_FILE, ENCOUNTER_CONFIG_FILE, LOSSES_FILE,
+    EncounterSpec, EncounterSummary, LossRow, Speeds, Theorem, BLOCK, BLOCKS_FILE, ENCOUNTERS_FILE,
+    ENCOUNTER_CONFIG_FILE, LOSSES_FILE,
 };
 pub use figure_data::{
     comparison_figures, ecdf_points, FigureData, PanelData, PointData, SeriesData, SeriesKind,

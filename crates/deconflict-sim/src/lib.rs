@@ -45,8 +45,8 @@ pub use methods::{
     Method, MethodOption, MethodOptions, OptionRange, OptionValues, Registry, ASYMMETRIC_LAW,
     LIVE_LAW, NO_AVOIDANCE, PAPER_LAW, RIGHT_FRACTION,
 };
-pub use monitor::{GuaranteeFractions, GuaranteeMonitor};
 pub use metrics::{Collisions, Metrics, MinSeparation, PairObservation, VehicleMetrics};
+pub use monitor::{GuaranteeFractions, GuaranteeMonitor};
 pub use numbers::{Count, Finite, NonNegative, Positive};
 pub use policy::{
     command, AsymmetricDeconflict, Avoidance, Command, Deconflict, DeconflictLive, NoAvoidance,

@@ -85,9 +85,7 @@ pub use error::{Error, ErrorKind};
 pub use geometry::{HeadingArc, Vec2};
 pub use law::{control_function, Piece};
 pub use live::{Exit, Live};
-pub use monitor::{
-    discrete_step_bound, dt_margin_params, premises, Premises, MONITOR_SPEED_FLOOR,
-};
+pub use monitor::{discrete_step_bound, dt_margin_params, premises, Premises, MONITOR_SPEED_FLOOR};
 pub use params::{Params, Saturation};
 pub use sensing::{Sensed, Sensing};
 pub use state::{VehicleState, MAX_MAGNITUDE};

@@ -38,10 +38,15 @@ fn run_monitor_adds_the_fractions_and_columns_only() {
     let (_b, csv, mut json) = run_dir(&["--monitor"]);
     assert!(plain.get("guarantee_time_fraction").is_none());
     let f = json["guarantee_time_fraction"].clone();
-    let (t1, t2) = (f["theorem1"].as_f64().unwrap(), f["theorem2"].as_f64().unwrap());
+    let (t1, t2) = (
+        f["theorem1"].as_f64().unwrap(),
+        f["theorem2"].as_f64().unwrap(),
+    );
     assert!(t1 > 0.9 && t1 < 1.0, "{f}");
     assert!(t2 >= t1 && t2 < 1.0, "{f}");
-    json.as_object_mut().unwrap().remove("guarantee_time_fraction");
+    json.as_object_mut()
+        .unwrap()
+        .remove("guarantee_time_fraction");
     assert_eq!(json, plain);
 
     let mut lines = csv.lines();
@@ -95,7 +100,11 @@ fn bands_monitor_appends_the_premises() {
     assert_eq!(stripped, plain_rows);
     let coarse = deconflict(&["bands", s(&file), "--monitor", "--dt", "0.05"]);
     assert_success(&coarse);
-    assert!(stdout(&coarse).lines().nth(3).unwrap().ends_with(",false,false,0"));
+    assert!(stdout(&coarse)
+        .lines()
+        .nth(3)
+        .unwrap()
+        .ends_with(",false,false,0"));
     // --dt without --monitor is refused.
     let o = deconflict(&["bands", s(&file), "--dt", "0.05"]);
     assert!(!o.status.success());
@@ -119,7 +128,14 @@ fn encounters_writes_the_fixed_interface() {
     let dir = TempDir::new().unwrap();
     let out = dir.path().join("e");
     let o = deconflict(&[
-        "encounters", "--theorem", "2", "--count", "300", "--out", s(&out), "--quiet",
+        "encounters",
+        "--theorem",
+        "2",
+        "--count",
+        "300",
+        "--out",
+        s(&out),
+        "--quiet",
     ]);
     assert_success(&o);
     let text = stdout(&o);
@@ -132,16 +148,34 @@ fn encounters_writes_the_fixed_interface() {
     let bound = json["loss_rate_upper_95"].as_f64().unwrap();
     assert!((bound - (1.0 - 0.05f64.powf(1.0 / 300.0))).abs() < 1e-15);
     // Sharded into two directories and merged: the same encounters.json.
-    let (a, b, m) = (dir.path().join("a"), dir.path().join("b"), dir.path().join("m"));
+    let (a, b, m) = (
+        dir.path().join("a"),
+        dir.path().join("b"),
+        dir.path().join("m"),
+    );
     for (shard, d) in [("1/2", &a), ("2/2", &b)] {
         let o = deconflict(&[
-            "encounters", "--theorem", "2", "--count", "300", "--out", s(d), "--shard", shard,
+            "encounters",
+            "--theorem",
+            "2",
+            "--count",
+            "300",
+            "--out",
+            s(d),
+            "--shard",
+            shard,
             "--quiet",
         ]);
         assert_success(&o);
     }
     assert_success(&deconflict(&[
-        "encounters", "--merge", s(&a), s(&b), "--out", s(&m), "--quiet",
+        "encounters",
+        "--merge",
+        s(&a),
+        s(&b),
+        "--out",
+        s(&m),
+        "--quiet",
     ]));
     // Shard 2/2 of a single block is empty; the merge still holds every encounter.
     assert_eq!(

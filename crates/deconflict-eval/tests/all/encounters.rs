@@ -114,7 +114,8 @@ fn threads_shards_merge_and_resume_give_the_same_bytes() {
     );
     let s1 = run(&spec, a.path(), Some("1/2".parse().unwrap()), 2);
     let s2 = run(&spec, b.path(), Some("2/2".parse().unwrap()), 2);
-    assert_eq!((s1.count, s2.count), (2000, 500));
+    // Blocks 0 and 2 (1000 + 500 encounters) in shard 1/2, block 1 in 2/2.
+    assert_eq!((s1.count, s2.count), (1500, 1000));
     let m = merge_encounters(&[a.path().into(), b.path().into()], merged.path()).unwrap();
     assert_eq!(m.count, 2500);
     assert_eq!(bytes(merged.path()), bytes(one.path()));
@@ -155,7 +156,10 @@ fn binomial_cdf(k: u64, n: u64, p: f64) -> f64 {
 fn clopper_pearson_upper_bound_solves_the_binomial_tail() {
     for (k, n) in [(1, 10), (3, 20), (5, 100), (10, 1000), (0, 1_000_000)] {
         let p = clopper_pearson_upper(k, n, 0.05);
-        assert!((binomial_cdf(k, n, p) - 0.05).abs() < 1e-9, "k {k} n {n}: {p}");
+        assert!(
+            (binomial_cdf(k, n, p) - 0.05).abs() < 1e-9,
+            "k {k} n {n}: {p}"
+        );
     }
     // 1 − 0.05^(1/N) ≈ 3/N: 2.996e-6 at N = 10⁶.
     let zero = clopper_pearson_upper(0, 1_000_000, 0.05);

@@ -4,9 +4,7 @@
 
 use deconflict::pair::Relative;
 use deconflict::VehicleState;
-use deconflict_sim::{
-    ConstantTurn, GuaranteeMonitor, NoAvoidance, Settings, SplitMix64, World,
-};
+use deconflict_sim::{ConstantTurn, GuaranteeMonitor, NoAvoidance, Settings, SplitMix64, World};
 
 use crate::common::{paper_settings, vehicle};
 
@@ -16,7 +14,13 @@ fn random_world(seed: u64, n: usize, range: Option<f64>) -> World {
         .map(|i| {
             let start = VehicleState::at(rng.range(-15.0, 15.0), rng.range(-15.0, 15.0))
                 .with_heading(rng.range(0.0, std::f64::consts::TAU));
-            vehicle(i as u32, start, ConstantTurn { rate: rng.range(-0.5, 0.5) })
+            vehicle(
+                i as u32,
+                start,
+                ConstantTurn {
+                    rate: rng.range(-0.5, 0.5),
+                },
+            )
         })
         .collect();
     let settings = Settings {

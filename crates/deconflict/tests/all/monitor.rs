@@ -124,7 +124,10 @@ fn bad_input_is_a_named_error() {
         assert_eq!(e.field, "dt");
     }
     let e = premises(&own.with_heading(f64::NAN), &[ok], &params, None).unwrap_err();
-    assert_eq!((e.field, e.kind, e.neighbour), ("heading", ErrorKind::NotFinite, None));
+    assert_eq!(
+        (e.field, e.kind, e.neighbour),
+        ("heading", ErrorKind::NotFinite, None)
+    );
     let bad = Sensed::new(&VehicleState::at(f64::INFINITY, 0.0), 2.0);
     let e = premises(&own, &[ok, bad], &params, None).unwrap_err();
     assert_eq!(e.neighbour, Some(1));
