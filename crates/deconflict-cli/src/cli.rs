@@ -71,7 +71,7 @@ pub enum Command {
 /// Arguments of `deconflict help`.
 #[derive(Debug, Args)]
 pub struct HelpArgs {
-    /// A command (run, bands, reproduce, bench, compare) or a file format (scenario,
+    /// A command (run, bands, reproduce, bench, compare, encounters) or a file format (scenario,
     /// campaign, snapshot)
     #[arg(value_name = "TOPIC")]
     pub topic: Option<String>,

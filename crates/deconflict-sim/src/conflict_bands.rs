@@ -261,6 +261,42 @@ fn check_range(range: Option<f64>, d_sep: f64, vehicles: usize) -> Result<(), Si
     }
 }
 
+/// The guarantee monitor's verdict for every vehicle of a snapshot ([`deconflict::premises`]):
+/// each sensing every other (or those closer than `sensing_range`, as in
+/// [`snapshot_bands`]), all pairs `params.d_sep` apart, with control step `dt` (`None`:
+/// continuous time). In row order, one per row of `rows`; `deconflict bands --monitor`
+/// prints them beside the bands.
+///
+/// Errors: a bad sensing range, or the first vehicle the monitor refuses (a non-finite
+/// value, a negative speed), named by its id; a non-positive `dt`.
+///
+/// # Runtime
+/// O(n²): a scan of all others per vehicle.
+pub fn snapshot_premises(
+    rows: &[SnapshotRow],
+    params: Params,
+    sensing_range: Option<f64>,
+    dt: Option<f64>,
+) -> Result<Vec<deconflict::Premises>, SimError> {
+    check_range(sensing_range, params.d_sep, rows.len())?;
+    let mut sensed = Vec::with_capacity(rows.len());
+    rows.iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let own = row.state;
+            sensed.clear();
+            sensed.extend(
+                rows.iter()
+                    .enumerate()
+                    .filter(|&(j, other)| j != i && senses(&own, &other.state, sensing_range))
+                    .map(|(_, other)| Sensed::new(&other.state, params.d_sep)),
+            );
+            deconflict::premises(&own, Sensing::list(&sensed), &params, dt)
+                .map_err(|e| SimError::law(format!("vehicle {}", row.id), e))
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -355,40 +391,4 @@ mod tests {
         assert!(b.iter().all(|v| v.bands.is_empty()));
         assert!(snapshot_bands(&rows, Params::default(), Some(f64::NAN)).is_err());
     }
-}
-
-/// The guarantee monitor's verdict for every vehicle of a snapshot ([`deconflict::premises`]):
-/// each sensing every other (or those closer than `sensing_range`, as in
-/// [`snapshot_bands`]), all pairs `params.d_sep` apart, with control step `dt` (`None`:
-/// continuous time). In row order, one per row of `rows`; `deconflict bands --monitor`
-/// prints them beside the bands.
-///
-/// Errors: a bad sensing range, or the first vehicle the monitor refuses (a non-finite
-/// value, a negative speed), named by its id; a non-positive `dt`.
-///
-/// # Runtime
-/// O(n²): a scan of all others per vehicle.
-pub fn snapshot_premises(
-    rows: &[SnapshotRow],
-    params: Params,
-    sensing_range: Option<f64>,
-    dt: Option<f64>,
-) -> Result<Vec<deconflict::Premises>, SimError> {
-    check_range(sensing_range, params.d_sep, rows.len())?;
-    let mut sensed = Vec::with_capacity(rows.len());
-    rows.iter()
-        .enumerate()
-        .map(|(i, row)| {
-            let own = row.state;
-            sensed.clear();
-            sensed.extend(
-                rows.iter()
-                    .enumerate()
-                    .filter(|&(j, other)| j != i && senses(&own, &other.state, sensing_range))
-                    .map(|(_, other)| Sensed::new(&other.state, params.d_sep)),
-            );
-            deconflict::premises(&own, Sensing::list(&sensed), &params, dt)
-                .map_err(|e| SimError::law(format!("vehicle {}", row.id), e))
-        })
-        .collect()
 }

@@ -189,6 +189,6 @@ fn encounters_writes_the_fixed_interface() {
     ] {
         let o = deconflict(&bad);
         assert!(!o.status.success(), "{bad:?}");
-        assert_eq!(stderr(&o).trim().lines().count() >= 1, true);
+        assert!(stderr(&o).starts_with("error:"), "{bad:?}: {}", stderr(&o));
     }
 }
