@@ -7,8 +7,8 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use deconflict::Params;
 use deconflict_sim::{
-    read_snapshot, snapshot_vehicles, MethodOptions, Recording, RunSummary, Scenario, SensorModel,
-    Settings, SimError, TrajectoryCsv, World, LIVE_LAW,
+    read_snapshot, snapshot_vehicles, GuaranteeMonitor, MethodOptions, Recording, RunSummary,
+    Scenario, SensorModel, Settings, SimError, TrajectoryCsv, World, LIVE_LAW,
 };
 
 use crate::cli::{LawArgs, RunArgs, SensingArgs};
@@ -93,8 +93,13 @@ pub fn run(args: &RunArgs) -> Result<()> {
     let out = OutDir::create(&args.out)?;
     let csv_file = out.pending("trajectory.csv")?;
     let csv_path = csv_file.path().to_path_buf();
-    let mut csv = TrajectoryCsv::new(csv_file, args.record_every)
-        .with_context(|| format!("{}: cannot write", csv_path.display()))?;
+    let mut monitor = args.monitor.then(GuaranteeMonitor::new);
+    let mut csv = if args.monitor {
+        TrajectoryCsv::with_monitor(csv_file, args.record_every)
+    } else {
+        TrajectoryCsv::new(csv_file, args.record_every)
+    }
+    .with_context(|| format!("{}: cannot write", csv_path.display()))?;
     let mut rec = Recording::new(&world, figures::plot_stride(&world));
     let mut replay = replay::recorder(&world, args.no_replay, args.record_every);
 
@@ -104,7 +109,14 @@ pub fn run(args: &RunArgs) -> Result<()> {
     pool.install(|| {
         world.run(|w| {
             progress.inc(1);
-            csv.observe(w).map_err(|source| SimError::Io {
+            let written = match monitor.as_mut() {
+                Some(m) => {
+                    m.observe(w)?;
+                    csv.observe_monitored(w, m.premises())
+                }
+                None => csv.observe(w),
+            };
+            written.map_err(|source| SimError::Io {
                 path: csv_path.clone(),
                 source,
             })?;
@@ -128,7 +140,8 @@ pub fn run(args: &RunArgs) -> Result<()> {
     csv.finish()
         .with_context(|| format!("{}: cannot write", csv_path.display()))?
         .commit()?;
-    let summary = RunSummary::of(&world, &name);
+    let mut summary = RunSummary::of(&world, &name);
+    summary.guarantee_time_fraction = monitor.as_ref().map(GuaranteeMonitor::fractions);
     out.write("metrics.json", summary.to_json().as_bytes())?;
 
     let mut figures_note = String::new();
@@ -300,6 +313,9 @@ fn load_scenario(path: &Path, args: &RunArgs) -> Result<Loaded> {
     let s = &mut scenario.settings;
     let before = s.params;
     s.params = law_params(&args.law, s.params)?;
+    if args.dt_margin {
+        s.params = deconflict::dt_margin_params(&s.params, s.dt).context("--dt-margin")?;
+    }
     let was_live = scenario.method == LIVE_LAW;
     if let Some(name) = &args.policy {
         let method = methods
@@ -334,10 +350,14 @@ fn load_scenario(path: &Path, args: &RunArgs) -> Result<Loaded> {
 
 fn load_snapshot(path: &Path, args: &RunArgs) -> Result<Loaded> {
     let rows = read_snapshot(path).map_err(|e| anyhow::anyhow!(one_line(&e.to_string())))?;
-    let params = law_params(&args.law, Params::default())?;
+    let mut params = law_params(&args.law, Params::default())?;
+    let dt = args.dt.unwrap_or(0.01);
+    if args.dt_margin {
+        params = deconflict::dt_margin_params(&params, dt).context("--dt-margin")?;
+    }
     let settings = Settings {
         params,
-        dt: args.dt.unwrap_or(0.01),
+        dt,
         duration: args.duration.unwrap_or(20.0),
         sensing_range: args.sensing_range,
     };

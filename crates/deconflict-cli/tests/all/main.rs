@@ -49,6 +49,7 @@ fn assert_success(o: &Output) {
 }
 
 mod bad_input_table;
+mod guarantees;
 mod help;
 mod interruption;
 mod printed_scenarios;

@@ -2,5 +2,6 @@
 //! resuming and merging, and every committed campaign file.
 
 mod compare;
+mod encounters;
 mod methods;
 mod sensing;
