@@ -778,7 +778,7 @@ const CASES: &[Case] = &[
         args: &["run", "sc.toml", "--out", "out"],
         files: &[("sc.toml", Text("durration = 10.0\n[[vehicles]]\nx = 0.0\ny = 0.0\nheading = 0.0\n"))],
         code: 1,
-        error: "error: sc.toml: TOML parse error at line 1, column 1 (`durration = 10.0`): unknown field `durration`, expected one of `name`, `duration`, `dt`, `seed`, `sensing_range`, `policy`, `non_cooperative_fraction`, `params`, `live`, `options`, `desired`, `vehicles`, `generate`",
+        error: "error: sc.toml: TOML parse error at line 1, column 1 (`durration = 10.0`): unknown field `durration`, expected one of `name`, `duration`, `dt`, `seed`, `sensing_range`, `sensing`, `policy`, `non_cooperative_fraction`, `params`, `live`, `options`, `desired`, `vehicles`, `generate`",
     },
     Case {
         name: "scenario_dt_zero",
@@ -1233,14 +1233,14 @@ const CASES: &[Case] = &[
         args: &["compare", "c.toml", "--out", "out"],
         files: &[("c.toml", Text("durration = 3.0\nname = \"c\"\nseeds = 1\nmethods = [\"deconflict\"]\n\n[[family]]\nkind = \"circle_swap\"\nsizes = [2]\nduration = 2.0\n"))],
         code: 1,
-        error: "error: c.toml: TOML parse error at line 1, column 1 (`durration = 3.0`): unknown field `durration`, expected one of `name`, `methods`, `seeds`, `dt`, `sensing_range`, `params`, `variant`, `family`",
+        error: "error: c.toml: TOML parse error at line 1, column 1 (`durration = 3.0`): unknown field `durration`, expected one of `name`, `methods`, `seeds`, `dt`, `sensing_range`, `sensing`, `params`, `variant`, `family`",
     },
     Case {
         name: "campaign_family_misspelt_key",
         args: &["compare", "c.toml", "--out", "out"],
         files: &[("c.toml", Text("name = \"c\"\nseeds = 1\nmethods = [\"deconflict\"]\n\n[[family]]\nkind = \"circle_swap\"\nsizes = [2]\nduration = 2.0\nspacng = 3.0\n"))],
         code: 1,
-        error: "error: c.toml: TOML parse error at line 5, column 1 (`[[family]]`): unknown field `spacng`, expected one of `name`, `sizes`, `seeds`, `duration`, `spacing`, `min_radius`, `jitter`",
+        error: "error: c.toml: TOML parse error at line 5, column 1 (`[[family]]`): unknown field `spacng`, expected one of `name`, `sizes`, `seeds`, `duration`, `sensing`, `spacing`, `min_radius`, `jitter`",
     },
     Case {
         name: "campaign_no_family",
@@ -1387,6 +1387,6 @@ const CASES: &[Case] = &[
         args: &["help", "scenery"],
         files: &[],
         code: 1,
-        error: "error: help: unknown topic \"scenery\" (commands: run, bands, reproduce, bench, compare, help; file formats: scenario, campaign, snapshot)",
+        error: "error: help: unknown topic \"scenery\" (commands: run, bands, reproduce, bench, compare, encounters, help; file formats: scenario, campaign, snapshot)",
     },
 ];
