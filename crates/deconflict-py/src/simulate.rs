@@ -117,8 +117,8 @@ fn columns<T: Copy + Default>(
 /// A scenario (or campaign) file's content as a dict, to edit and pass to `simulate`.
 #[pyfunction]
 pub fn read_scenario<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyAny>> {
-    let text =
-        std::fs::read_to_string(&path).map_err(|e| py_err(format!("{}: {e}", path.display())))?;
+    // The same size and line limits as every file the CLI reads (docs/reliability.md).
+    let text = deconflict_sim::read_input(&path).map_err(|e| py_err(e.to_string()))?;
     let table: toml::Table = text
         .parse()
         .map_err(|e| py_err(format!("{}: {e}", path.display())))?;
