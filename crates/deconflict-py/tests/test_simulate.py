@@ -50,6 +50,30 @@ def test_a_dict_is_the_same_scenario_as_its_file(root):
     assert a.metrics == b.metrics
 
 
+def test_a_sensing_table_equals_the_run_commands_sensing_flags(tmp_path, cli, root):
+    """Imperfect sensing (issue 12) set in a dict's [sensing] table flies exactly the run
+    command's --position-noise/--latency-steps/--dropout, and differs from perfect sensing."""
+    path = root / "scenarios" / "random_disc.toml"
+    cli(
+        "run", path, "--out", tmp_path, "--no-plots", "--no-replay", "--duration", "3",
+        "--position-noise", "0.1", "--latency-steps", "3", "--dropout", "0.1",
+    )
+    content = dc.read_scenario(path)
+    content["duration"] = 3.0
+    content["sensing"] = {"position_noise": 0.1, "latency_steps": 3, "dropout": 0.1}
+    noisy = dc.simulate(content)
+    with open(tmp_path / "metrics.json") as f:
+        assert noisy.metrics == json.load(f)
+    rows = read_trajectory(tmp_path / "trajectory.csv")
+    for i, t in enumerate(noisy.t):
+        for j, vid in enumerate(noisy.ids):
+            assert noisy.x[i, j] == float(rows[(t, int(vid))]["x"])
+    del content["sensing"]
+    exact = dc.simulate(content)
+    assert "sensing" in noisy.metrics and "sensing" not in exact.metrics
+    assert not np.array_equal(noisy.x, exact.x)
+
+
 def test_read_scenario_gives_the_same_scenario_and_can_be_edited(root):
     path = root / "scenarios" / "random_disc.toml"
     content = dc.read_scenario(path)
