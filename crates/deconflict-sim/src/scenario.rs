@@ -106,7 +106,7 @@ pub struct VehicleSpec {
     pub desired: Option<DesiredSpec>,
 }
 
-/// A generator of vehicles (deserialized through [`GeneratorFields`], so an error names the
+/// A generator of vehicles (deserialized through `GeneratorFields`, so an error names the
 /// line and field of the bad value).
 #[derive(Clone, Debug)]
 pub enum GeneratorSpec {
