@@ -1020,15 +1020,6 @@ mod tests {
             prop_assert_eq!(extremes(&branching), extremes(&branch_free));
             prop_assert_eq!(branching.near_full, branch_free.near_full);
         }
-    }
-
-    proptest! {
-        #![proptest_config(ProptestConfig {
-            cases: 4096,
-            failure_persistence: None,
-            rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha,
-            ..ProptestConfig::default()
-        })]
 
         /// The sort-free γ± equal those read from the sorted union, bit for bit: the same
         /// case and the same edge vectors (ties in edge pseudo-angle aside, which these
