@@ -11,7 +11,9 @@ use crate::geometry::Vec2;
 use crate::law::{control_function, Piece};
 use crate::live::{cone as live_cone, exits_left, pair_sense_left, widened, Exit, Live};
 use crate::params::Params;
-use crate::pseudo_angle::{cone_pass, pseudo_angle_gammas, tagged, unite, Cones, PseudoArc};
+use crate::pseudo_angle::{
+    cone_pass, pseudo_angle_gammas, tagged, unite, Cones, Kernel, PseudoArc,
+};
 use crate::sensing::{Sensed, Sensing};
 use crate::state::VehicleState;
 use crate::union::{exit_gammas, gammas_of_arcs, Gammas, Situation, TaggedArc, UnitedArc};
@@ -55,6 +57,7 @@ impl Decision {
 #[derive(Clone, Debug)]
 pub struct Controller {
     params: Params,
+    kernel: Kernel,
     own_heading: f64,
     cones: Cones,
     united: Vec<PseudoArc>,
@@ -79,6 +82,7 @@ impl Controller {
         params.validate()?;
         Ok(Controller {
             params,
+            kernel: Kernel::Auto,
             own_heading: 0.0,
             cones: Cones::default(),
             united: Vec::new(),
@@ -96,6 +100,22 @@ impl Controller {
     /// The parameters in use.
     pub fn params(&self) -> &Params {
         &self.params
+    }
+
+    /// The same controller on the scalar cone pass only, even where the CPU has AVX2: for
+    /// benchmarks and tests that compare the two. Decisions do not depend on the pass (the
+    /// AVX2 pass gives the same bits; see [`Controller::cone_pass`]).
+    pub fn with_scalar_cone_pass(mut self) -> Self {
+        self.kernel = Kernel::Scalar;
+        self
+    }
+
+    /// Which implementation of the cone pass (eqs. (21)–(23) for every sensed vehicle)
+    /// this controller runs on this CPU: `"avx2"` (four neighbours per instruction,
+    /// detected at run time on x86-64) or `"scalar"`. Both give the same arcs bit for bit,
+    /// so the choice changes speed, never a decision.
+    pub fn cone_pass(&self) -> &'static str {
+        self.kernel.name()
     }
 
     /// One control step: the turn rate u for `own`, given its desired turn rate u_d
@@ -152,6 +172,7 @@ impl Controller {
         first_index: usize,
     ) -> Result<usize, Error> {
         cone_pass(
+            self.kernel,
             &mut self.cones,
             &mut self.candidates,
             own,

@@ -62,7 +62,9 @@
 //! [`reference::heading_cone`]).
 //! Where the printed paper is loose or wrong the code says so next to the equation number;
 //! `docs/paper-map.md` maps every equation to its item.
-#![forbid(unsafe_code)]
+// One `unsafe` block in the crate: the call of the AVX2 cone pass after the CPU check
+// (`pseudo_angle/avx2.rs`, which documents it).
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 mod bound;

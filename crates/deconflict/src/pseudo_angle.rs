@@ -30,6 +30,9 @@ use crate::sensing::Sensed;
 use crate::state::VehicleState;
 use crate::union::{Gammas, Situation, TaggedArc, Turn, UnitedArc, MERGE_TOLERANCE, TIE_TOLERANCE};
 
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+
 /// `if c { a } else { b }` for floats, as an integer conditional move on their bits: x86-64
 /// has no conditional move between SSE registers, so a float select compiles to a branch,
 /// mispredicted half the time on coin-flip data. The bits are passed through unchanged.
@@ -358,13 +361,56 @@ pub(crate) fn push_cone(
     push_reference_cone(own, other, index, arcs)
 }
 
+/// Which implementation of the cone pass a controller runs. Both give the same arcs,
+/// extremes, separation count and errors, bit for bit (see `avx2`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Kernel {
+    /// Four neighbours per instruction with AVX2 where the CPU has it (detected at run
+    /// time), the scalar pass elsewhere.
+    Auto,
+    /// The scalar pass only.
+    Scalar,
+}
+
+impl Kernel {
+    /// The pass `self` runs on this CPU: `"avx2"` or `"scalar"`.
+    pub(crate) fn name(self) -> &'static str {
+        #[cfg(target_arch = "x86_64")]
+        if self == Kernel::Auto && avx2::available() {
+            return "avx2";
+        }
+        "scalar"
+    }
+}
+
+/// The cone pass of one run of sensed vehicles by `kernel`: see [`cone_pass_scalar`].
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn cone_pass<E>(
+    kernel: Kernel,
+    cones: &mut Cones,
+    candidates: &mut Vec<usize>,
+    own: &VehicleState,
+    own_dir: Vec2,
+    sensed: &[Sensed],
+    first_index: usize,
+    check: &mut dyn FnMut(usize) -> Result<(), E>,
+) -> Result<usize, E> {
+    #[cfg(target_arch = "x86_64")]
+    if kernel == Kernel::Auto {
+        return avx2::cone_pass(cones, candidates, own, own_dir, sensed, first_index, check);
+    }
+    let _ = kernel;
+    cone_pass_scalar(cones, candidates, own, own_dir, sensed, first_index, check)
+}
+
 /// The whole cone pass of one run of sensed vehicles, in two passes without
 /// data-dependent branches: the first checks every neighbour (`check` names the error of
 /// any implausible one; see `Controller::push_all`) and packs the indices of those that
 /// may have a cone into `candidates`, advancing by a flag; the second builds their arcs
 /// ([`Cones::push_candidates`]). Returns how many are inside their d_sep.
 #[inline(always)]
-pub(crate) fn cone_pass<E>(
+pub(crate) fn cone_pass_scalar<E>(
     cones: &mut Cones,
     candidates: &mut Vec<usize>,
     own: &VehicleState,
@@ -964,6 +1010,18 @@ mod tests {
             .collect()
     }
 
+    /// Which cone-pass kernels this machine runs (and so what
+    /// `every_cone_pass_kernel_gives_the_same_bits` compares): printed, and on x86-64 the
+    /// detection agrees with `Kernel::name`.
+    #[test]
+    fn cone_pass_kernels_run_here() {
+        let auto = Kernel::Auto.name();
+        println!("cone pass kernels here: {auto} and scalar");
+        assert_eq!(Kernel::Scalar.name(), "scalar");
+        #[cfg(target_arch = "x86_64")]
+        assert_eq!(auto == "avx2", avx2::available());
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig {
             cases: 4096,
@@ -1019,6 +1077,68 @@ mod tests {
             };
             prop_assert_eq!(extremes(&branching), extremes(&branch_free));
             prop_assert_eq!(branching.near_full, branch_free.near_full);
+        }
+
+        /// Every kernel of the cone pass (AVX2 where this CPU has it, and the scalar pass)
+        /// pushes the same arcs, bit for bit and in the same order, with the same running
+        /// extremes, separation count and first error, on lists that start after arcs of an
+        /// earlier run (as the controller's second run does) and that hold implausible
+        /// values (NaN, ∞, a negative speed). On a CPU without AVX2 both sides are the scalar
+        /// pass and this test checks nothing: `cone_pass_kernels_run_here` says which.
+        #[test]
+        fn every_cone_pass_kernel_gives_the_same_bits(
+            heading in -10.0..10.0f64,
+            own_speed in prop_oneof![6 => Just(1.0f64), 1 => 0.0..2.0f64],
+            earlier in prop::collection::vec(neighbour(), 0..6),
+            raw in prop::collection::vec(neighbour(), 0..40),
+            spoiled in prop::collection::vec((0..40usize, 0..5usize), 0..2),
+        ) {
+            let own = VehicleState::at(0.0, 0.0).with_heading(heading).with_speed(own_speed);
+            let own_dir = Vec2::from_angle(heading);
+            let (earlier, mut others) = (sensed(&earlier), sensed(&raw));
+            for &(k, field) in &spoiled {
+                if let Some(n) = others.get_mut(k) {
+                    match field {
+                        0 => n.position.x = f64::NAN,
+                        1 => n.position.y = f64::INFINITY,
+                        2 => n.speed = -1.0,
+                        3 => n.d_sep = 0.0,
+                        _ => n.heading = f64::NAN,
+                    }
+                }
+            }
+            let run = |kernel: Kernel| {
+                let mut cones = Cones::default();
+                let mut candidates = Vec::new();
+                cones.reserve(4 * (earlier.len() + others.len()));
+                let mut check = |k: usize| Err(k);
+                let first = cone_pass(kernel, &mut cones, &mut candidates, &own, own_dir,
+                    &earlier, 0, &mut check);
+                let second = cone_pass(kernel, &mut cones, &mut candidates, &own, own_dir,
+                    &others, earlier.len(), &mut check);
+                let arcs = cones
+                    .arcs()
+                    .iter()
+                    .map(|a| {
+                        (
+                            [a.start, a.end, a.lo.x, a.lo.y, a.hi.x, a.hi.y].map(f64::to_bits),
+                            a.start_source,
+                            a.end_source,
+                        )
+                    })
+                    .collect::<Vec<_>>();
+                let extremes = [cones.first, cones.last, cones.inner_lo, cones.inner_hi]
+                    .map(|e| (e.value.to_bits(), e.index));
+                (first, second, arcs, extremes, cones.near_full)
+            };
+            let (auto, scalar) = (run(Kernel::Auto), run(Kernel::Scalar));
+            prop_assert_eq!(&auto.0, &scalar.0);
+            prop_assert_eq!(&auto.1, &scalar.1);
+            if auto.1.is_ok() {
+                prop_assert_eq!(&auto.2, &scalar.2);
+                prop_assert_eq!(auto.3, scalar.3);
+                prop_assert_eq!(auto.4, scalar.4);
+            }
         }
 
         /// The sort-free γ± equal those read from the sorted union, bit for bit: the same

@@ -1,0 +1,306 @@
+//! The cone pass four neighbours at a time, with AVX2 (x86-64 only; chosen at run time).
+//!
+//! The same floating-point operations as the scalar pass (`may_have_cone`,
+//! `equal_speed_arc`, `pseudo_angle`), in the same order, on four lanes: IEEE 754 addition,
+//! multiplication, division and square root are correctly rounded in either form, and no
+//! fused multiply-add is used (LLVM never contracts `a * b + c` without fast-math flags, and
+//! this module asks only for `avx2`, not `fma`), so every arc, pseudo-angle and running
+//! extreme has the same bits as on the scalar path. The unit tests hold the two to that on
+//! the scalar pass's own proptest inputs.
+//!
+//! Only the common case runs in lanes: four neighbours, all plausible, every one that may
+//! have a cone in the equal-speed case (see `equal_speed_case`). A chunk with anything else
+//! in it — a value `Controller::decide` must name in an error, a stopped vehicle, unequal
+//! speeds, a pair inside d_sep — is handed to the scalar pass, which takes it in the same
+//! order, so arcs and extremes come out as one scalar pass over the whole list would give
+//! them. The last chunk of a list is padded with copies of its last neighbour, masked out.
+//!
+//! # Safety
+//! The one `unsafe` operation is the call of [`cone_pass_avx2`], a `#[target_feature(enable
+//! = "avx2")]` function, from [`cone_pass`], which makes it only after
+//! `is_x86_feature_detected!("avx2")` has returned `true` (std caches the detection). Inside,
+//! every intrinsic is a safe, register-only one: no pointer loads or stores, no indexing
+//! that is not bounds-checked.
+
+use core::arch::x86_64::{
+    __m256d, _mm256_add_pd, _mm256_and_pd, _mm256_andnot_pd, _mm256_blendv_pd,
+    _mm256_castpd256_pd128, _mm256_cmp_pd, _mm256_div_pd, _mm256_extractf128_pd, _mm256_max_pd,
+    _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd, _mm256_set1_pd, _mm256_set_pd,
+    _mm256_setzero_pd, _mm256_sqrt_pd, _mm256_sub_pd, _mm256_xor_pd, _mm_cvtsd_f64,
+    _mm_unpackhi_pd, _CMP_EQ_OQ, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ,
+};
+
+use super::{cone_pass_scalar, Cones, PseudoArc, Running};
+use crate::geometry::Vec2;
+use crate::sensing::Sensed;
+use crate::state::{VehicleState, MAX_MAGNITUDE};
+
+/// Lanes per chunk.
+const LANES: usize = 4;
+
+/// Whether this CPU runs the AVX2 pass.
+#[inline]
+pub(crate) fn available() -> bool {
+    std::is_x86_feature_detected!("avx2")
+}
+
+/// [`cone_pass_scalar`] with AVX2 where the CPU has it (else the scalar pass itself): the
+/// same arcs, extremes, separation count and errors, bit for bit.
+#[inline]
+pub(crate) fn cone_pass<E>(
+    cones: &mut Cones,
+    candidates: &mut Vec<usize>,
+    own: &VehicleState,
+    own_dir: Vec2,
+    sensed: &[Sensed],
+    first_index: usize,
+    check: &mut dyn FnMut(usize) -> Result<(), E>,
+) -> Result<usize, E> {
+    if !available() {
+        return cone_pass_scalar(cones, candidates, own, own_dir, sensed, first_index, check);
+    }
+    // SAFETY: the CPU supports AVX2 (checked just above), the only requirement of a
+    // `#[target_feature(enable = "avx2")]` function.
+    #[allow(unsafe_code)]
+    unsafe {
+        cone_pass_avx2(cones, candidates, own, own_dir, sensed, first_index, check)
+    }
+}
+
+/// Four f64 lanes of a vector, lane 0 first.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn lanes(v: __m256d) -> [f64; LANES] {
+    let low = _mm256_castpd256_pd128(v);
+    let high = _mm256_extractf128_pd::<1>(v);
+    [
+        _mm_cvtsd_f64(low),
+        _mm_cvtsd_f64(_mm_unpackhi_pd(low, low)),
+        _mm_cvtsd_f64(high),
+        _mm_cvtsd_f64(_mm_unpackhi_pd(high, high)),
+    ]
+}
+
+/// One field of four sensed vehicles, lane l from `chunk[l]`.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn gather(chunk: &[&Sensed; LANES], field: impl Fn(&Sensed) -> f64) -> __m256d {
+    _mm256_set_pd(
+        field(chunk[3]),
+        field(chunk[2]),
+        field(chunk[1]),
+        field(chunk[0]),
+    )
+}
+
+/// The lanes set in every mask.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn all<const N: usize>(masks: [__m256d; N]) -> __m256d {
+    let mut all = masks[0];
+    for &m in &masks[1..] {
+        all = _mm256_and_pd(all, m);
+    }
+    all
+}
+
+/// `if mask { a } else { b }` per lane.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn select(mask: __m256d, a: __m256d, b: __m256d) -> __m256d {
+    _mm256_blendv_pd(b, a, mask)
+}
+
+/// |x| per lane (clears the sign bit, as `f64::abs`).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn abs(x: __m256d) -> __m256d {
+    _mm256_andnot_pd(_mm256_set1_pd(-0.0), x)
+}
+
+/// `pseudo_angle` per lane: the same division and selects.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn pseudo_angles(x: __m256d, y: __m256d) -> __m256d {
+    let zero = _mm256_setzero_pd();
+    let s = _mm256_add_pd(abs(x), abs(y));
+    let t = _mm256_and_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(s, zero), _mm256_div_pd(x, s));
+    select(
+        _mm256_cmp_pd::<_CMP_GE_OQ>(y, zero),
+        _mm256_sub_pd(_mm256_set1_pd(1.0), t),
+        _mm256_add_pd(_mm256_set1_pd(3.0), t),
+    )
+}
+
+/// The AVX2 cone pass; see the module documentation.
+#[target_feature(enable = "avx2")]
+fn cone_pass_avx2<E>(
+    cones: &mut Cones,
+    candidates: &mut Vec<usize>,
+    own: &VehicleState,
+    own_dir: Vec2,
+    sensed: &[Sensed],
+    first_index: usize,
+    check: &mut dyn FnMut(usize) -> Result<(), E>,
+) -> Result<usize, E> {
+    let Some(last) = sensed.last() else {
+        return Ok(0);
+    };
+    let splat = _mm256_set1_pd;
+    let zero = _mm256_setzero_pd();
+    let (ox, oy) = (splat(own.position.x), splat(own.position.y));
+    let (ux, uy) = (splat(own_dir.x), splat(own_dir.y));
+    let own_speed = splat(own.speed);
+    let own_moving = own.speed >= 1e-100;
+    let max = splat(MAX_MAGNITUDE);
+    let sign = splat(-0.0);
+    let mut inside = 0;
+    // One arc per neighbour at most on the lane path, plus the spare entry.
+    cones.reserve(sensed.len());
+    let mut acc = Running::of(cones);
+    for base in (0..sensed.len()).step_by(LANES) {
+        let count = (sensed.len() - base).min(LANES);
+        let chunk: [&Sensed; LANES] =
+            core::array::from_fn(|l| sensed.get(base + l).unwrap_or(last));
+        let px = gather(&chunk, |n| n.position.x);
+        let py = gather(&chunk, |n| n.position.y);
+        let speed = gather(&chunk, |n| n.speed);
+        let d = gather(&chunk, |n| n.d_sep);
+        let ex = _mm256_mul_pd(gather(&chunk, |n| n.direction.x), speed);
+        let ey = _mm256_mul_pd(gather(&chunk, |n| n.direction.y), speed);
+        // The scalar pass's plausibility test (`cone_pass_scalar`), lane by lane.
+        let sum = _mm256_add_pd(
+            _mm256_add_pd(
+                _mm256_add_pd(px, py),
+                _mm256_add_pd(gather(&chunk, |n| n.heading), speed),
+            ),
+            d,
+        );
+        let plausible = all([
+            _mm256_cmp_pd::<_CMP_EQ_OQ>(_mm256_mul_pd(sum, zero), zero),
+            _mm256_cmp_pd::<_CMP_GE_OQ>(speed, zero),
+            _mm256_cmp_pd::<_CMP_GT_OQ>(d, zero),
+            _mm256_cmp_pd::<_CMP_LE_OQ>(abs(px), max),
+            _mm256_cmp_pd::<_CMP_LE_OQ>(abs(py), max),
+            _mm256_cmp_pd::<_CMP_LE_OQ>(speed, max),
+            _mm256_cmp_pd::<_CMP_LE_OQ>(d, max),
+        ]);
+        // `may_have_cone` and `equal_speed_case`.
+        let rx = _mm256_sub_pd(px, ox);
+        let ry = _mm256_sub_pd(py, oy);
+        let dist_sq = _mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry));
+        let d_sq = _mm256_mul_pd(d, d);
+        let qx = _mm256_add_pd(_mm256_mul_pd(rx, ex), _mm256_mul_pd(ry, ey));
+        let qy = _mm256_sub_pd(_mm256_mul_pd(ry, ex), _mm256_mul_pd(rx, ey));
+        let tangent_sq = _mm256_max_pd(_mm256_sub_pd(dist_sq, d_sq), zero);
+        let rejected = _mm256_and_pd(
+            _mm256_cmp_pd::<_CMP_GE_OQ>(qx, zero),
+            _mm256_cmp_pd::<_CMP_GE_OQ>(
+                _mm256_mul_pd(_mm256_mul_pd(qx, qx), tangent_sq),
+                _mm256_mul_pd(_mm256_mul_pd(qy, qy), d_sq),
+            ),
+        );
+        let equal_speed = all([
+            _mm256_cmp_pd::<_CMP_EQ_OQ>(own_speed, speed),
+            _mm256_cmp_pd::<_CMP_GE_OQ>(dist_sq, d_sq),
+            _mm256_cmp_pd::<_CMP_LE_OQ>(dist_sq, splat(1e60)),
+            _mm256_cmp_pd::<_CMP_GE_OQ>(d, splat(1e-60)),
+        ]);
+        let used = (1 << count) - 1;
+        let plausible_bits = _mm256_movemask_pd(plausible) & used;
+        // A stopped own vehicle: no lane takes the equal-speed path.
+        let equal_bits = if own_moving {
+            _mm256_movemask_pd(equal_speed) & used
+        } else {
+            0
+        };
+        let candidate_bits = !(equal_bits & _mm256_movemask_pd(rejected)) & used;
+        if plausible_bits != used || candidate_bits & !equal_bits != 0 {
+            // Something only the scalar pass handles: the chunk goes there, in order.
+            acc.store(cones);
+            inside += cone_pass_scalar(
+                cones,
+                candidates,
+                own,
+                own_dir,
+                &sensed[base..base + count],
+                first_index + base,
+                &mut |k| check(base + k),
+            )?;
+            cones.reserve(sensed.len() - base);
+            acc = Running::of(cones);
+            continue;
+        }
+        // `equal_speed_arc`, every lane computed, the candidates kept.
+        let tangent = _mm256_sqrt_pd(tangent_sq);
+        let along = _mm256_mul_pd(qx, tangent);
+        let across = _mm256_mul_pd(qy, d);
+        let valid_up = _mm256_cmp_pd::<_CMP_LT_OQ>(_mm256_sub_pd(along, across), zero);
+        let valid_um = _mm256_cmp_pd::<_CMP_LT_OQ>(_mm256_add_pd(along, across), zero);
+        let mx = _mm256_sub_pd(_mm256_mul_pd(rx, qx), _mm256_mul_pd(ry, qy));
+        let my = _mm256_add_pd(_mm256_mul_pd(rx, qy), _mm256_mul_pd(ry, qx));
+        let wx = _mm256_xor_pd(
+            _mm256_add_pd(_mm256_mul_pd(mx, ux), _mm256_mul_pd(my, uy)),
+            sign,
+        );
+        let wy = _mm256_xor_pd(
+            _mm256_sub_pd(_mm256_mul_pd(my, ux), _mm256_mul_pd(mx, uy)),
+            sign,
+        );
+        let a = _mm256_sub_pd(dist_sq, _mm256_mul_pd(splat(2.0), d_sq));
+        let b = _mm256_mul_pd(_mm256_mul_pd(splat(2.0), tangent), d);
+        let (wax, way) = (_mm256_mul_pd(wx, a), _mm256_mul_pd(wy, a));
+        let (wbx, wby) = (_mm256_mul_pd(wx, b), _mm256_mul_pd(wy, b));
+        let at_x = _mm256_add_pd(_mm256_mul_pd(ex, ux), _mm256_mul_pd(ey, uy));
+        let at_y = _mm256_sub_pd(_mm256_mul_pd(ey, ux), _mm256_mul_pd(ex, uy));
+        let hi_x = select(valid_up, _mm256_sub_pd(wax, wby), at_x);
+        let hi_y = select(valid_up, _mm256_add_pd(way, wbx), at_y);
+        let lo_x = select(valid_um, _mm256_add_pd(wax, wby), at_x);
+        let lo_y = select(valid_um, _mm256_sub_pd(way, wbx), at_y);
+        let large_both = _mm256_cmp_pd::<_CMP_GE_OQ>(d, tangent);
+        let qy_t = _mm256_mul_pd(qy, tangent);
+        let qx_d = _mm256_mul_pd(qx, d);
+        let large_up = _mm256_cmp_pd::<_CMP_LE_OQ>(_mm256_add_pd(qy_t, qx_d), zero);
+        let large_um = _mm256_cmp_pd::<_CMP_GE_OQ>(_mm256_sub_pd(qy_t, qx_d), zero);
+        let large = _mm256_or_pd(
+            _mm256_or_pd(
+                _mm256_and_pd(_mm256_and_pd(valid_up, valid_um), large_both),
+                _mm256_and_pd(_mm256_andnot_pd(valid_um, valid_up), large_up),
+            ),
+            _mm256_andnot_pd(valid_up, large_um),
+        );
+        // `PseudoArc::new_branch_free`.
+        let start = pseudo_angles(lo_x, lo_y);
+        let end = pseudo_angles(hi_x, hi_y);
+        let wraps_far = _mm256_cmp_pd::<_CMP_GT_OQ>(_mm256_sub_pd(start, end), splat(1.0));
+        let wrap = _mm256_or_pd(
+            _mm256_and_pd(large, _mm256_cmp_pd::<_CMP_LE_OQ>(end, start)),
+            _mm256_andnot_pd(large, wraps_far),
+        );
+        let exists = _mm256_or_pd(
+            _mm256_or_pd(large, _mm256_cmp_pd::<_CMP_GT_OQ>(end, start)),
+            wraps_far,
+        );
+        // end + 4 or end + 0, as the scalar `end + 4.0 * f64::from(u8::from(wrap))`.
+        let end = _mm256_add_pd(end, _mm256_and_pd(wrap, splat(4.0)));
+        let exists_bits = _mm256_movemask_pd(exists) & candidate_bits;
+        let (start, end) = (lanes(start), lanes(end));
+        let (lo_x, lo_y, hi_x, hi_y) = (lanes(lo_x), lanes(lo_y), lanes(hi_x), lanes(hi_y));
+        for l in 0..count {
+            let source = first_index + base + l;
+            let arc = PseudoArc {
+                start: start[l],
+                end: end[l],
+                lo: Vec2::new(lo_x[l], lo_y[l]),
+                hi: Vec2::new(hi_x[l], hi_y[l]),
+                start_source: source,
+                end_source: source,
+            };
+            let i = acc.len;
+            acc.take(arc, exists_bits & (1 << l) != 0);
+            cones.buf[i] = arc;
+        }
+    }
+    acc.store(cones);
+    Ok(inside)
+}
