@@ -1083,7 +1083,7 @@ mod tests {
         /// pushes the same arcs, bit for bit and in the same order, with the same running
         /// extremes, separation count and first error, on lists that start after arcs of an
         /// earlier run (as the controller's second run does) and that hold implausible
-        /// values (NaN, ∞, a negative speed). On a CPU without AVX2 both sides are the scalar
+        /// values (NaN, ∞, a negative speed) or copies of a neighbour. On a CPU without AVX2 both sides are the scalar
         /// pass and this test checks nothing: `cone_pass_kernels_run_here` says which.
         #[test]
         fn every_cone_pass_kernel_gives_the_same_bits(
@@ -1092,10 +1092,17 @@ mod tests {
             earlier in prop::collection::vec(neighbour(), 0..6),
             raw in prop::collection::vec(neighbour(), 0..40),
             spoiled in prop::collection::vec((0..40usize, 0..5usize), 0..2),
+            copies in prop::collection::vec((0..40usize, 0..40usize), 0..4),
         ) {
             let own = VehicleState::at(0.0, 0.0).with_heading(heading).with_speed(own_speed);
             let own_dir = Vec2::from_angle(heading);
             let (earlier, mut others) = (sensed(&earlier), sensed(&raw));
+            // Copies make equal arcs, whose ties the running extremes break by list order.
+            for &(from, to) in &copies {
+                if let (Some(&n), true) = (others.get(from), to < others.len()) {
+                    others[to] = n;
+                }
+            }
             for &(k, field) in &spoiled {
                 if let Some(n) = others.get_mut(k) {
                     match field {

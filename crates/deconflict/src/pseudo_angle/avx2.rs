@@ -25,15 +25,17 @@
 use core::arch::x86_64::{
     __m256d, _mm256_add_pd, _mm256_and_pd, _mm256_andnot_pd, _mm256_blendv_pd,
     _mm256_castpd256_pd128, _mm256_cmp_pd, _mm256_div_pd, _mm256_extractf128_pd, _mm256_max_pd,
-    _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd, _mm256_set1_pd, _mm256_set_pd,
-    _mm256_setzero_pd, _mm256_sqrt_pd, _mm256_sub_pd, _mm256_xor_pd, _mm_cvtsd_f64,
-    _mm_unpackhi_pd, _CMP_EQ_OQ, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ,
+    _mm256_min_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd, _mm256_permute2f128_pd,
+    _mm256_permute_pd, _mm256_set1_pd, _mm256_set_pd, _mm256_setzero_pd, _mm256_sqrt_pd,
+    _mm256_sub_pd, _mm256_xor_pd, _mm_cvtsd_f64, _mm_unpackhi_pd, _CMP_EQ_OQ, _CMP_GE_OQ,
+    _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ,
 };
 
-use super::{cone_pass_scalar, Cones, PseudoArc, Running};
+use super::{cone_pass_scalar, Cones, Extreme, PseudoArc, Running};
 use crate::geometry::Vec2;
 use crate::sensing::Sensed;
 use crate::state::{VehicleState, MAX_MAGNITUDE};
+use crate::union::MERGE_TOLERANCE;
 
 /// Lanes per chunk.
 const LANES: usize = 4;
@@ -155,9 +157,11 @@ fn cone_pass_avx2<E>(
     let max = splat(MAX_MAGNITUDE);
     let sign = splat(-0.0);
     let mut inside = 0;
-    // One arc per neighbour at most on the lane path, plus the spare entry.
-    cones.reserve(sensed.len());
+    // One arc per neighbour at most on the lane path, plus room for the four lanes'
+    // writes beyond the last arc (every lane is written; see below).
+    cones.reserve(sensed.len() + LANES);
     let mut acc = Running::of(cones);
+    let mut extremes = LaneExtremes::of(&acc);
     for base in (0..sensed.len()).step_by(LANES) {
         let count = (sensed.len() - base).min(LANES);
         let chunk: [&Sensed; LANES] =
@@ -217,6 +221,7 @@ fn cone_pass_avx2<E>(
         let candidate_bits = !(equal_bits & _mm256_movemask_pd(rejected)) & used;
         if plausible_bits != used || candidate_bits & !equal_bits != 0 {
             // Something only the scalar pass handles: the chunk goes there, in order.
+            extremes.reduce_into(&mut acc);
             acc.store(cones);
             inside += cone_pass_scalar(
                 cones,
@@ -227,8 +232,9 @@ fn cone_pass_avx2<E>(
                 first_index + base,
                 &mut |k| check(base + k),
             )?;
-            cones.reserve(sensed.len() - base);
+            cones.reserve(sensed.len() - base + LANES);
             acc = Running::of(cones);
+            extremes = LaneExtremes::of(&acc);
             continue;
         }
         // `equal_speed_arc`, every lane computed, the candidates kept.
@@ -283,12 +289,20 @@ fn cone_pass_avx2<E>(
         );
         // end + 4 or end + 0, as the scalar `end + 4.0 * f64::from(u8::from(wrap))`.
         let end = _mm256_add_pd(end, _mm256_and_pd(wrap, splat(4.0)));
-        let exists_bits = _mm256_movemask_pd(exists) & candidate_bits;
+        // The lanes in use that may have a cone (all in the equal-speed case here).
+        let lane = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
+        let used_lanes = _mm256_cmp_pd::<_CMP_LT_OQ>(lane, splat(count as f64));
+        let candidate = _mm256_andnot_pd(_mm256_and_pd(equal_speed, rejected), used_lanes);
+        let exists = _mm256_and_pd(exists, candidate);
+        let exists_bits = _mm256_movemask_pd(exists);
+        extremes.take(start, end, exists, exists_bits, acc.len);
         let (start, end) = (lanes(start), lanes(end));
         let (lo_x, lo_y, hi_x, hi_y) = (lanes(lo_x), lanes(lo_y), lanes(hi_x), lanes(hi_y));
-        for l in 0..count {
+        // Every lane's arc is written at the end of the list, which advances only past the
+        // arcs that exist (a store, not a branch, per lane; padding lanes never exist).
+        for l in 0..LANES {
             let source = first_index + base + l;
-            let arc = PseudoArc {
+            cones.buf[acc.len] = PseudoArc {
                 start: start[l],
                 end: end[l],
                 lo: Vec2::new(lo_x[l], lo_y[l]),
@@ -296,11 +310,163 @@ fn cone_pass_avx2<E>(
                 start_source: source,
                 end_source: source,
             };
-            let i = acc.len;
-            acc.take(arc, exists_bits & (1 << l) != 0);
-            cones.buf[i] = arc;
+            acc.len += (exists_bits >> l) as usize & 1;
         }
     }
+    extremes.reduce_into(&mut acc);
     acc.store(cones);
     Ok(inside)
+}
+
+/// Arc index offsets of the four lanes by which lanes hold an arc: entry `m`, lane `l` is
+/// the number of set bits of `m` below bit `l` (as f64: indices are far below 2^53).
+const PREFIX: [[f64; LANES]; 16] = {
+    let mut table = [[0.0; LANES]; 16];
+    let mut m = 0;
+    while m < 16 {
+        let mut l = 1;
+        while l < LANES {
+            table[m][l] = table[m][l - 1] + ((m >> (l - 1)) & 1) as f64;
+            l += 1;
+        }
+        m += 1;
+    }
+    table
+};
+
+/// The running extremes of [`Running`] (`Running::take`), one per lane: lane l holds the
+/// extreme of the arcs that lane l of the chunks took, with its arc index (as f64), first
+/// in list order among equals; [`LaneExtremes::reduce_into`] combines the lanes into the
+/// extreme over all arcs with the same rule, so the result is the scalar pass's.
+#[derive(Clone, Copy)]
+struct LaneExtremes {
+    first: (__m256d, __m256d),
+    last: (__m256d, __m256d),
+    inner_lo: (__m256d, __m256d),
+    inner_hi: (__m256d, __m256d),
+    near_full: __m256d,
+}
+
+impl LaneExtremes {
+    /// `acc`'s extremes in lane 0, nothing taken in the others.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn of(acc: &Running) -> Self {
+        let lane0 = |e: Extreme, empty: f64| {
+            (
+                _mm256_set_pd(empty, empty, empty, e.value),
+                _mm256_set_pd(0.0, 0.0, 0.0, e.index as f64),
+            )
+        };
+        LaneExtremes {
+            first: lane0(acc.first, f64::INFINITY),
+            last: lane0(acc.last, f64::NEG_INFINITY),
+            inner_lo: lane0(acc.inner_lo, f64::INFINITY),
+            inner_hi: lane0(acc.inner_hi, f64::NEG_INFINITY),
+            near_full: _mm256_setzero_pd(),
+        }
+    }
+
+    /// `Running::take` for the four lanes' arcs (`exists`, a mask, and `exists_bits`, its
+    /// bits: which exist), the first of which would be pushed at index `len`.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn take(
+        &mut self,
+        start: __m256d,
+        end: __m256d,
+        exists: __m256d,
+        exists_bits: i32,
+        len: usize,
+    ) {
+        let row = PREFIX[(exists_bits & 15) as usize];
+        let len = len as f64;
+        let index = _mm256_add_pd(
+            _mm256_set1_pd(len),
+            _mm256_set_pd(row[3], row[2], row[1], row[0]),
+        );
+        let near_full = _mm256_cmp_pd::<_CMP_GE_OQ>(
+            _mm256_sub_pd(end, start),
+            _mm256_set1_pd(4.0 - MERGE_TOLERANCE),
+        );
+        self.near_full = _mm256_or_pd(self.near_full, _mm256_and_pd(exists, near_full));
+        let contains = _mm256_and_pd(
+            exists,
+            _mm256_cmp_pd::<_CMP_GT_OQ>(end, _mm256_set1_pd(4.0)),
+        );
+        take_lower(&mut self.first, start, index, exists);
+        take_higher(&mut self.last, end, index, exists);
+        take_lower(&mut self.inner_lo, start, index, contains);
+        take_higher(&mut self.inner_hi, end, index, contains);
+    }
+
+    /// The lanes combined into `acc`: per extreme the best value, the lowest index among
+    /// equals (the first pushed, as the scalar pass keeps it). In registers, without
+    /// branches: which lane wins is a coin flip.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn reduce_into(&self, acc: &mut Running) {
+        acc.first = reduce::<true>(self.first);
+        acc.last = reduce::<false>(self.last);
+        acc.inner_lo = reduce::<true>(self.inner_lo);
+        acc.inner_hi = reduce::<false>(self.inner_hi);
+        acc.near_full |= _mm256_movemask_pd(self.near_full) != 0;
+    }
+}
+
+/// The lowest (`LOWER`) or highest value of four lanes' (value, index) and, among the lanes
+/// holding it, the lowest index. `_mm256_min_pd` and `_mm256_max_pd` are exact on the
+/// values held here (finite or ±∞, never NaN).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn reduce<const LOWER: bool>((values, indices): (__m256d, __m256d)) -> Extreme {
+    let value = fold_lanes::<LOWER>(values);
+    let holders = _mm256_cmp_pd::<_CMP_EQ_OQ>(values, value);
+    let index = fold_lanes::<true>(select(holders, indices, _mm256_set1_pd(f64::INFINITY)));
+    Extreme {
+        value: _mm_cvtsd_f64(_mm256_castpd256_pd128(value)),
+        index: _mm_cvtsd_f64(_mm256_castpd256_pd128(index)) as usize,
+    }
+}
+
+/// The minimum (`LOWER`) or maximum over the four lanes, in every lane.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn fold_lanes<const LOWER: bool>(v: __m256d) -> __m256d {
+    let pick = |a, b| {
+        if LOWER {
+            _mm256_min_pd(a, b)
+        } else {
+            _mm256_max_pd(a, b)
+        }
+    };
+    let v = pick(v, _mm256_permute2f128_pd::<1>(v, v));
+    pick(v, _mm256_permute_pd::<0b0101>(v))
+}
+
+/// `Extreme::take_lower` per lane.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn take_lower(extreme: &mut (__m256d, __m256d), value: __m256d, index: __m256d, eligible: __m256d) {
+    let take = _mm256_and_pd(eligible, _mm256_cmp_pd::<_CMP_LT_OQ>(value, extreme.0));
+    *extreme = (
+        select(take, value, extreme.0),
+        select(take, index, extreme.1),
+    );
+}
+
+/// `Extreme::take_higher` per lane.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn take_higher(
+    extreme: &mut (__m256d, __m256d),
+    value: __m256d,
+    index: __m256d,
+    eligible: __m256d,
+) {
+    let take = _mm256_and_pd(eligible, _mm256_cmp_pd::<_CMP_GT_OQ>(value, extreme.0));
+    *extreme = (
+        select(take, value, extreme.0),
+        select(take, index, extreme.1),
+    );
 }
