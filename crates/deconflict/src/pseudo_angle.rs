@@ -63,23 +63,25 @@ pub(crate) fn pseudo_angle(v: Vec2) -> f64 {
 /// Counter-clockwise angle of `v` from +x, in [0, 2π).
 #[inline]
 fn ccw(v: Vec2) -> f64 {
-    let a = v.y.atan2(v.x);
-    if a < 0.0 {
-        a + TAU
-    } else {
-        a.abs() // folds −0.0 to 0.0
-    }
+    ccw_of(v.y.atan2(v.x))
 }
 
 /// Clockwise angle from +x to `v`, in [0, 2π).
 #[inline]
 fn cw(v: Vec2) -> f64 {
-    let a = -v.y.atan2(v.x);
-    if a < 0.0 {
-        a + TAU
-    } else {
-        a.abs()
-    }
+    cw_of(v.y.atan2(v.x))
+}
+
+/// [`ccw`] from `atan2(v.y, v.x)`. A select, not a branch: the sign is a coin flip.
+#[inline(always)]
+fn ccw_of(a: f64) -> f64 {
+    select_f64(a < 0.0, a + TAU, a.abs()) // abs folds −0.0 to 0.0
+}
+
+/// [`cw`] from `atan2(v.y, v.x)`.
+#[inline(always)]
+fn cw_of(a: f64) -> f64 {
+    ccw_of(-a)
 }
 
 /// Complex product a·b.
@@ -837,29 +839,36 @@ fn inside_gammas(
     const CLEAR_EXIT: f64 = 1e-8;
     let left_turn = hi - 4.0;
     let right_turn = 4.0 - lo; // lo > 0 here: lo = 0 < 4 < hi is a full circle
-    let go_left = if left_turn + CLEAR_EXIT < right_turn {
-        true
-    } else if right_turn + CLEAR_EXIT < left_turn {
-        false
+    let clear_left = left_turn + CLEAR_EXIT < right_turn;
+    let clear_right = right_turn + CLEAR_EXIT < left_turn;
+    let go_left = if clear_left | clear_right {
+        clear_left
     } else {
         ccw(end.hi) <= cw(start.lo) + TIE_TOLERANCE
     };
-    if go_left {
-        Gammas {
-            gamma_plus: -ccw(end.hi),
-            gamma_minus: ccw(next.lo),
-            situation: Situation::Conflict { exit: Turn::Left },
-            plus_source: Some(end.end_source),
-            minus_source: Some(next.start_source),
-        }
-    } else {
-        Gammas {
-            gamma_plus: cw(previous.hi),
-            gamma_minus: -cw(start.lo),
-            situation: Situation::Conflict { exit: Turn::Right },
-            plus_source: Some(previous.end_source),
-            minus_source: Some(start.start_source),
-        }
+    // Which exit is a coin flip: the edges are selected, then turned into radians by the
+    // same two `atan2` either way (left: γ⁺ = −ccw(end.hi), γ⁻ = ccw(next.lo); right:
+    // γ⁺ = cw(previous.hi), γ⁻ = −cw(start.lo)).
+    let plus_edge = select_vec2(go_left, end.hi, previous.hi);
+    let minus_edge = select_vec2(go_left, next.lo, start.lo);
+    let plus = plus_edge.y.atan2(plus_edge.x);
+    let minus = minus_edge.y.atan2(minus_edge.x);
+    Gammas {
+        gamma_plus: select_f64(go_left, -ccw_of(plus), cw_of(plus)),
+        gamma_minus: select_f64(go_left, ccw_of(minus), -cw_of(minus)),
+        situation: Situation::Conflict {
+            exit: if go_left { Turn::Left } else { Turn::Right },
+        },
+        plus_source: Some(select_unpredictable(
+            go_left,
+            end.end_source,
+            previous.end_source,
+        )),
+        minus_source: Some(select_unpredictable(
+            go_left,
+            next.start_source,
+            start.start_source,
+        )),
     }
 }
 

@@ -26,9 +26,10 @@ use core::arch::x86_64::{
     __m256d, _mm256_add_pd, _mm256_and_pd, _mm256_andnot_pd, _mm256_blendv_pd,
     _mm256_castpd256_pd128, _mm256_cmp_pd, _mm256_div_pd, _mm256_extractf128_pd, _mm256_max_pd,
     _mm256_min_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd, _mm256_permute2f128_pd,
-    _mm256_permute_pd, _mm256_set1_pd, _mm256_set_pd, _mm256_setzero_pd, _mm256_sqrt_pd,
-    _mm256_sub_pd, _mm256_xor_pd, _mm_cvtsd_f64, _mm_unpackhi_pd, _CMP_EQ_OQ, _CMP_GE_OQ,
-    _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ,
+    _mm256_permute_pd, _mm256_set1_pd, _mm256_set_m128d, _mm256_set_pd, _mm256_setzero_pd,
+    _mm256_sqrt_pd, _mm256_sub_pd, _mm256_unpackhi_pd, _mm256_unpacklo_pd, _mm256_xor_pd,
+    _mm_cvtsd_f64, _mm_set_pd, _mm_unpackhi_pd, _CMP_EQ_OQ, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LE_OQ,
+    _CMP_LT_OQ,
 };
 
 use super::{cone_pass_scalar, Cones, Extreme, PseudoArc, Running};
@@ -93,6 +94,20 @@ fn gather(chunk: &[&Sensed; LANES], field: impl Fn(&Sensed) -> f64) -> __m256d {
         field(chunk[1]),
         field(chunk[0]),
     )
+}
+
+/// Two neighbouring fields of four sensed vehicles, as (x lanes, y lanes): one 16-byte load
+/// per vehicle and a transpose, where [`gather`] would load each field alone.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn gather_pair(chunk: &[&Sensed; LANES], field: impl Fn(&Sensed) -> Vec2) -> (__m256d, __m256d) {
+    let pair = |l: usize| {
+        let v = field(chunk[l]);
+        _mm_set_pd(v.y, v.x)
+    };
+    let even = _mm256_set_m128d(pair(2), pair(0)); // x0 y0 x2 y2
+    let odd = _mm256_set_m128d(pair(3), pair(1)); // x1 y1 x3 y3
+    (_mm256_unpacklo_pd(even, odd), _mm256_unpackhi_pd(even, odd))
 }
 
 /// The lanes set in every mask.
@@ -166,18 +181,15 @@ fn cone_pass_avx2<E>(
         let count = (sensed.len() - base).min(LANES);
         let chunk: [&Sensed; LANES] =
             core::array::from_fn(|l| sensed.get(base + l).unwrap_or(last));
-        let px = gather(&chunk, |n| n.position.x);
-        let py = gather(&chunk, |n| n.position.y);
-        let speed = gather(&chunk, |n| n.speed);
+        let (px, py) = gather_pair(&chunk, |n| n.position);
+        let (heading, speed) = gather_pair(&chunk, |n| Vec2::new(n.heading, n.speed));
+        let (dx, dy) = gather_pair(&chunk, |n| n.direction);
         let d = gather(&chunk, |n| n.d_sep);
-        let ex = _mm256_mul_pd(gather(&chunk, |n| n.direction.x), speed);
-        let ey = _mm256_mul_pd(gather(&chunk, |n| n.direction.y), speed);
+        let ex = _mm256_mul_pd(dx, speed);
+        let ey = _mm256_mul_pd(dy, speed);
         // The scalar pass's plausibility test (`cone_pass_scalar`), lane by lane.
         let sum = _mm256_add_pd(
-            _mm256_add_pd(
-                _mm256_add_pd(px, py),
-                _mm256_add_pd(gather(&chunk, |n| n.heading), speed),
-            ),
+            _mm256_add_pd(_mm256_add_pd(px, py), _mm256_add_pd(heading, speed)),
             d,
         );
         let plausible = all([
