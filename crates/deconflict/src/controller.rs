@@ -82,7 +82,7 @@ impl Controller {
         params.validate()?;
         Ok(Controller {
             params,
-            kernel: Kernel::Auto,
+            kernel: Kernel::best(),
             own_heading: 0.0,
             cones: Cones::default(),
             united: Vec::new(),
@@ -103,17 +103,17 @@ impl Controller {
     }
 
     /// The same controller on the scalar cone pass only, even where the CPU has AVX2: for
-    /// benchmarks and tests that compare the two. Decisions do not depend on the pass (the
-    /// AVX2 pass gives the same bits; see [`Controller::cone_pass`]).
+    /// benchmarks and tests that compare them. Decisions do not depend on the pass (the
+    /// vector passes give the same bits; see [`Controller::cone_pass`]).
     pub fn with_scalar_cone_pass(mut self) -> Self {
         self.kernel = Kernel::Scalar;
         self
     }
 
     /// Which implementation of the cone pass (eqs. (21)–(23) for every sensed vehicle)
-    /// this controller runs on this CPU: `"avx2"` (four neighbours per instruction,
-    /// detected at run time on x86-64) or `"scalar"`. Both give the same arcs bit for bit,
-    /// so the choice changes speed, never a decision.
+    /// this controller runs on this CPU: `"avx2"` (four neighbours per instruction, where
+    /// run-time detection on x86-64 finds AVX2) or `"scalar"`. All give the same arcs bit for bit, so the choice changes speed, never a
+    /// decision.
     pub fn cone_pass(&self) -> &'static str {
         self.kernel.name()
     }

@@ -363,29 +363,46 @@ pub(crate) fn push_cone(
     push_reference_cone(own, other, index, arcs)
 }
 
-/// Which implementation of the cone pass a controller runs. Both give the same arcs,
+/// Which implementation of the cone pass a controller runs. All give the same arcs,
 /// extremes, separation count and errors, bit for bit (see `avx2`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Kernel {
-    /// Four neighbours per instruction with AVX2 where the CPU has it (detected at run
-    /// time), the scalar pass elsewhere.
-    Auto,
-    /// The scalar pass only.
+    /// Four neighbours per instruction (x86-64 with AVX2).
+    Avx2,
+    /// The scalar pass, on every CPU.
     Scalar,
 }
 
 impl Kernel {
-    /// The pass `self` runs on this CPU: `"avx2"` or `"scalar"`.
-    pub(crate) fn name(self) -> &'static str {
+    /// The widest kernel this CPU runs (detected at run time).
+    pub(crate) fn best() -> Self {
+        Kernel::available()[0]
+    }
+
+    /// Every kernel this CPU runs, widest first.
+    pub(crate) fn available() -> Vec<Kernel> {
+        let mut kernels = Vec::new();
         #[cfg(target_arch = "x86_64")]
-        if self == Kernel::Auto && avx2::available() {
-            return "avx2";
+        {
+            if avx2::available() {
+                kernels.push(Kernel::Avx2);
+            }
         }
-        "scalar"
+        kernels.push(Kernel::Scalar);
+        kernels
+    }
+
+    /// Its name: `"avx2"` or `"scalar"`.
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Kernel::Avx2 => "avx2",
+            Kernel::Scalar => "scalar",
+        }
     }
 }
 
-/// The cone pass of one run of sensed vehicles by `kernel`: see [`cone_pass_scalar`].
+/// The cone pass of one run of sensed vehicles by `kernel` (each vector kernel checks the
+/// CPU again and falls back to the scalar pass): see [`cone_pass_scalar`].
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn cone_pass<E>(
@@ -398,12 +415,13 @@ pub(crate) fn cone_pass<E>(
     first_index: usize,
     check: &mut dyn FnMut(usize) -> Result<(), E>,
 ) -> Result<usize, E> {
-    #[cfg(target_arch = "x86_64")]
-    if kernel == Kernel::Auto {
-        return avx2::cone_pass(cones, candidates, own, own_dir, sensed, first_index, check);
+    match kernel {
+        #[cfg(target_arch = "x86_64")]
+        Kernel::Avx2 => {
+            avx2::cone_pass(cones, candidates, own, own_dir, sensed, first_index, check)
+        }
+        _ => cone_pass_scalar(cones, candidates, own, own_dir, sensed, first_index, check),
     }
-    let _ = kernel;
-    cone_pass_scalar(cones, candidates, own, own_dir, sensed, first_index, check)
 }
 
 /// The whole cone pass of one run of sensed vehicles, in two passes without
@@ -1024,11 +1042,14 @@ mod tests {
     /// detection agrees with `Kernel::name`.
     #[test]
     fn cone_pass_kernels_run_here() {
-        let auto = Kernel::Auto.name();
-        println!("cone pass kernels here: {auto} and scalar");
-        assert_eq!(Kernel::Scalar.name(), "scalar");
+        let kernels = Kernel::available();
+        println!("cone pass kernels here: {kernels:?}");
+        assert_eq!(kernels.last(), Some(&Kernel::Scalar));
+        assert_eq!(Kernel::best(), kernels[0]);
         #[cfg(target_arch = "x86_64")]
-        assert_eq!(auto == "avx2", avx2::available());
+        {
+            assert_eq!(kernels.contains(&Kernel::Avx2), avx2::available());
+        }
     }
 
     proptest! {
@@ -1088,12 +1109,13 @@ mod tests {
             prop_assert_eq!(branching.near_full, branch_free.near_full);
         }
 
-        /// Every kernel of the cone pass (AVX2 where this CPU has it, and the scalar pass)
+        /// Every kernel of the cone pass this CPU runs (AVX2 and the scalar pass)
         /// pushes the same arcs, bit for bit and in the same order, with the same running
         /// extremes, separation count and first error, on lists that start after arcs of an
         /// earlier run (as the controller's second run does) and that hold implausible
-        /// values (NaN, ∞, a negative speed) or copies of a neighbour. On a CPU without AVX2 both sides are the scalar
-        /// pass and this test checks nothing: `cone_pass_kernels_run_here` says which.
+        /// values (NaN, ∞, a negative speed) or copies of a neighbour. On a CPU without the vector extensions only the
+        /// scalar pass runs and this test checks nothing: `cone_pass_kernels_run_here` says
+        /// which kernels ran.
         #[test]
         fn every_cone_pass_kernel_gives_the_same_bits(
             heading in -10.0..10.0f64,
@@ -1147,13 +1169,16 @@ mod tests {
                     .map(|e| (e.value.to_bits(), e.index));
                 (first, second, arcs, extremes, cones.near_full)
             };
-            let (auto, scalar) = (run(Kernel::Auto), run(Kernel::Scalar));
-            prop_assert_eq!(&auto.0, &scalar.0);
-            prop_assert_eq!(&auto.1, &scalar.1);
-            if auto.1.is_ok() {
-                prop_assert_eq!(&auto.2, &scalar.2);
-                prop_assert_eq!(auto.3, scalar.3);
-                prop_assert_eq!(auto.4, scalar.4);
+            let scalar = run(Kernel::Scalar);
+            for kernel in Kernel::available() {
+                let vector = run(kernel);
+                prop_assert_eq!(&vector.0, &scalar.0, "{:?}", kernel);
+                prop_assert_eq!(&vector.1, &scalar.1, "{:?}", kernel);
+                if vector.1.is_ok() {
+                    prop_assert_eq!(&vector.2, &scalar.2, "{:?}", kernel);
+                    prop_assert_eq!(vector.3, scalar.3, "{:?}", kernel);
+                    prop_assert_eq!(vector.4, scalar.4, "{:?}", kernel);
+                }
             }
         }
 

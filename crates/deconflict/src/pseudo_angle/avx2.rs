@@ -100,7 +100,10 @@ fn gather(chunk: &[&Sensed; LANES], field: impl Fn(&Sensed) -> f64) -> __m256d {
 /// per vehicle and a transpose, where [`gather`] would load each field alone.
 #[target_feature(enable = "avx2")]
 #[inline]
-fn gather_pair(chunk: &[&Sensed; LANES], field: impl Fn(&Sensed) -> Vec2) -> (__m256d, __m256d) {
+pub(super) fn gather_pair(
+    chunk: &[&Sensed; LANES],
+    field: impl Fn(&Sensed) -> Vec2,
+) -> (__m256d, __m256d) {
     let pair = |l: usize| {
         let v = field(chunk[l]);
         _mm_set_pd(v.y, v.x)
