@@ -40,20 +40,24 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
 
 fn table(r: &BenchReport) -> String {
     let mut s = String::new();
-    s.push_str("(a) control cost per vehicle, same neighbour lists (median pass)\n");
+    let pass = r.control.first().map_or("scalar", |c| c.cone_pass);
+    s.push_str(&format!(
+        "(a) control cost per vehicle, same neighbour lists (median pass; cone pass: {pass})\n"
+    ));
     s.push_str(
         "    k    deconflict ns    ORCA (dodgy_2d) ns    ORCA / deconflict    in conflict    \
-         e(psi) given ns\n",
+         e(psi) given ns    scalar pass ns\n",
     );
     for c in &r.control {
         s.push_str(&format!(
-            "{:>5} {:>16.0} {:>21.0} {:>20.2} {:>13.0}% {:>18.0}\n",
+            "{:>5} {:>16.0} {:>21.0} {:>20.2} {:>13.0}% {:>18.0} {:>17.0}\n",
             c.k,
             c.deconflict_ns_per_vehicle,
             c.orca_ns_per_vehicle,
             c.orca_over_deconflict,
             100.0 * c.in_conflict_fraction,
-            c.deconflict_prepared_ns_per_vehicle
+            c.deconflict_prepared_ns_per_vehicle,
+            c.deconflict_scalar_ns_per_vehicle
         ));
     }
     s.push_str("(b) full step, ~10 vehicles within the 10-unit sensing range\n");

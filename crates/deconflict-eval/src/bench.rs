@@ -29,6 +29,12 @@ pub struct ControlCost {
     /// The law as the simulator calls it, with the own heading vector already computed
     /// (`Sensing::with_own`: no `sin_cos` in the call), ns per vehicle.
     pub deconflict_prepared_ns_per_vehicle: f64,
+    /// The law on the scalar cone pass (`Controller::with_scalar_cone_pass`), called as in
+    /// `deconflict_ns_per_vehicle`, ns per vehicle: what the vector pass gains here.
+    pub deconflict_scalar_ns_per_vehicle: f64,
+    /// The cone pass `deconflict_ns_per_vehicle` ran (`Controller::cone_pass`: `"avx2"`
+    /// or `"scalar"`).
+    pub cone_pass: &'static str,
     /// Share of the lists whose own heading is inside a united cone (the law's costlier
     /// case: the union is grown and two `atan2` are evaluated).
     pub in_conflict_fraction: f64,
@@ -109,10 +115,16 @@ pub fn control_cost(k: usize, cases: usize, rounds: usize) -> ControlCost {
     // The own vehicles as the simulator holds them: e(ψ) computed once per step.
     let own_entries: Vec<Sensed> = lists.iter().map(|(own, _)| Sensed::new(own, 2.0)).collect();
     let mut prepared = controller.clone();
+    let mut scalar = controller.clone().with_scalar_cone_pass();
+    let cone_pass = controller.cone_pass();
     let mut sink = 0.0;
     let mut law = |i: usize| {
         let (own, s) = &lists[i];
         controller.decide(own, 0.1, s).map_or(0.0, |d| d.u)
+    };
+    let mut law_scalar = |i: usize| {
+        let (own, s) = &lists[i];
+        scalar.decide(own, 0.1, s).map_or(0.0, |d| d.u)
     };
     let mut law_prepared = |i: usize| {
         let (own, s) = &lists[i];
@@ -134,15 +146,19 @@ pub fn control_cost(k: usize, cases: usize, rounds: usize) -> ControlCost {
     // One warm-up pass each, then the timed ones.
     pass(&mut law);
     pass(&mut law_prepared);
+    pass(&mut law_scalar);
     pass(&mut orca);
     let (mut law_ns, mut prepared_ns, mut orca_ns) = (Vec::new(), Vec::new(), Vec::new());
+    let mut scalar_ns = Vec::new();
     for round in 0..rounds.max(1) {
         if round % 2 == 0 {
             law_ns.push(pass(&mut law));
             prepared_ns.push(pass(&mut law_prepared));
+            scalar_ns.push(pass(&mut law_scalar));
             orca_ns.push(pass(&mut orca));
         } else {
             orca_ns.push(pass(&mut orca));
+            scalar_ns.push(pass(&mut law_scalar));
             prepared_ns.push(pass(&mut law_prepared));
             law_ns.push(pass(&mut law));
         }
@@ -155,6 +171,8 @@ pub fn control_cost(k: usize, cases: usize, rounds: usize) -> ControlCost {
         orca_ns_per_vehicle: orca,
         orca_over_deconflict: orca / deconflict,
         deconflict_prepared_ns_per_vehicle: median(&mut prepared_ns),
+        deconflict_scalar_ns_per_vehicle: median(&mut scalar_ns),
+        cone_pass,
         in_conflict_fraction: in_conflict as f64 / cases.max(1) as f64,
     }
 }
