@@ -781,28 +781,40 @@ fn exit_gammas(
         hi.take_higher(a.end + 4.0, i, touches_wrapped);
         touches | touches_wrapped
     };
+    // The first pass reads the arcs in order; later passes only the arcs it left outside.
+    // Without branches on whether an arc touches (a coin flip): each index is written at
+    // `kept`, which advances only for the arcs left outside.
     outside.clear();
-    outside.extend(0..cones.len() as u32);
-    for _ in 0..MAX_PASSES {
+    outside.resize(cones.len(), 0);
+    for pass in 0..MAX_PASSES {
         let (lo_before, hi_before) = (lo.value, hi.value);
-        // The arcs left outside: the gap beyond the left exit ends at the smallest start,
-        // the gap beyond the right exit at the largest end.
-        let mut beyond_left = Extreme::lowest_start();
-        let mut beyond_right = Extreme::highest_end();
-        // Without branches on whether an arc touches (a coin flip): each index is written
-        // back at `kept`, which advances only for the arcs left outside.
         let mut kept = 0;
-        for k in 0..outside.len() {
-            let i = outside[k] as usize;
-            let out = !absorb(&mut lo, &mut hi, i);
-            outside[kept] = i as u32;
-            kept += usize::from(out);
-            beyond_left.take_lower(cones[i].start, i, out);
-            beyond_right.take_higher(cones[i].end, i, out);
+        if pass == 0 {
+            for i in 0..cones.len() {
+                let out = !absorb(&mut lo, &mut hi, i);
+                outside[kept] = i as u32;
+                kept += usize::from(out);
+            }
+        } else {
+            for k in 0..outside.len() {
+                let i = outside[k] as usize;
+                let out = !absorb(&mut lo, &mut hi, i);
+                outside[kept] = i as u32;
+                kept += usize::from(out);
+            }
         }
         outside.truncate(kept);
         let full_circle = hi.value - lo.value >= 4.0 - MERGE_TOLERANCE;
         if full_circle || (lo.value == lo_before && hi.value == hi_before) {
+            // The arcs left outside, in input order: the gap beyond the left exit ends at
+            // the smallest start, the gap beyond the right exit at the largest end.
+            let mut beyond_left = Extreme::lowest_start();
+            let mut beyond_right = Extreme::highest_end();
+            for &i in outside.iter() {
+                let i = i as usize;
+                beyond_left.take_lower(cones[i].start, i, true);
+                beyond_right.take_higher(cones[i].end, i, true);
+            }
             let (start, end) = (&cones[lo.index], &cones[hi.index]);
             // Alone: the gaps beyond its exits end at its own far edges, a turn on.
             let (next, previous) = if kept == 0 {
