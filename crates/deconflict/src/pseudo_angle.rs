@@ -684,6 +684,10 @@ const MAX_PASSES: usize = 8;
 /// The union is built by sorting (into `arcs`, with `keys` as scratch) only in rare cases: a
 /// (nearly) full-circle arc, a gap at the heading narrower than the merge tolerance, or a
 /// chain of arcs that does not close within [`MAX_PASSES`] passes. `outside` is scratch.
+///
+/// Out of line (one call per control call), so that a profile of the call shows this stage
+/// apart from the cone pass and the rest (`scripts/call-stages.py`).
+#[inline(never)]
 pub(crate) fn pseudo_angle_gammas(
     cones: &Cones,
     keys: &mut Vec<u128>,

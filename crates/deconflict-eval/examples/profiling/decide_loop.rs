@@ -1,5 +1,6 @@
 //! The bench's per-call loop without the timing, for instruction counts (profiling aid):
 //! `decide_loop METHOD K PASSES`, METHOD one of `law` (`Controller::decide` on `&[Sensed]`),
+//! `scalar` (the same on the scalar cone pass, `Controller::with_scalar_cone_pass`),
 //! `prepared` (e(ψ) given, as the simulator calls it) or `orca` (dodgy_2d), over the bench's
 //! 4096 seeded lists of K neighbours (`bench::neighbour_lists`, the same seed as
 //! `control_cost`). Per call = (Ir at 4 passes − Ir at 2 passes) / 8192, e.g.
@@ -20,6 +21,7 @@ fn main() {
     let lists = deconflict_eval::bench::neighbour_lists(k, 4096, 0xC0FFEE);
     let own_entries: Vec<Sensed> = lists.iter().map(|(own, _)| Sensed::new(own, 2.0)).collect();
     let mut controller = Controller::new(Params::default()).expect("default params are valid");
+    let mut scalar = controller.clone().with_scalar_cone_pass();
     let orca = Orca::default();
     let mut agents = Vec::new();
     let mut sink = 0.0;
@@ -27,6 +29,7 @@ fn main() {
         for (i, (own, sensed)) in lists.iter().enumerate() {
             sink += match method {
                 "law" => controller.decide(own, 0.1, sensed).map_or(0.0, |d| d.u),
+                "scalar" => scalar.decide(own, 0.1, sensed).map_or(0.0, |d| d.u),
                 "prepared" => {
                     let sensing = Sensing::list(sensed).with_own(&own_entries[i]);
                     controller.decide(own, 0.1, sensing).map_or(0.0, |d| d.u)
@@ -35,7 +38,7 @@ fn main() {
                     orca.avoiding_velocity(&mut agents, own, own.velocity(), sensed, 0.01)
                         .x
                 }
-                other => panic!("METHOD {other:?}: expected law, prepared or orca"),
+                other => panic!("METHOD {other:?}: expected law, scalar, prepared or orca"),
             };
         }
     }
