@@ -757,6 +757,52 @@ impl Extreme {
     }
 }
 
+/// An [`Extreme`] of the conflict search with its value as bits: every value there is a
+/// pseudo-angle or one plus 4 or the merge tolerance, finite and ≥ +0, where IEEE 754 bits
+/// ordered as integers are ordered as the numbers. Held and compared as integers, the
+/// running extremes stay integer conditional moves; as floats, LLVM turns their selects back
+/// into branches, mispredicted on every other arc.
+#[derive(Clone, Copy)]
+struct Key {
+    bits: u64,
+    index: usize,
+}
+
+impl Key {
+    fn of(e: Extreme) -> Self {
+        debug_assert!(e.value >= 0.0 && e.value.is_finite() && e.value.is_sign_positive());
+        Key {
+            bits: e.value.to_bits(),
+            index: e.index,
+        }
+    }
+
+    fn extreme(self) -> Extreme {
+        Extreme {
+            value: f64::from_bits(self.bits),
+            index: self.index,
+        }
+    }
+
+    /// [`Extreme::take_lower`] on bits (`value` finite and ≥ +0).
+    #[inline(always)]
+    fn take_lower(&mut self, value: f64, index: usize, eligible: bool) {
+        let bits = value.to_bits();
+        let take = eligible & (bits < self.bits);
+        self.index = select_unpredictable(take, index, self.index);
+        self.bits = select_unpredictable(take, bits, self.bits);
+    }
+
+    /// [`Extreme::take_higher`] on bits.
+    #[inline(always)]
+    fn take_higher(&mut self, value: f64, index: usize, eligible: bool) {
+        let bits = value.to_bits();
+        let take = eligible & (bits > self.bits);
+        self.index = select_unpredictable(take, index, self.index);
+        self.bits = select_unpredictable(take, bits, self.bits);
+    }
+}
+
 /// γ± in conflict: grows the united arc [lo, hi] (pseudo-angles, lo ∈ [0, 4), hi > 4) from
 /// the arcs containing the heading, then reads the exits and the gaps beside it. `None` if
 /// the arc is still growing after [`MAX_PASSES`] passes (the caller sorts instead).
@@ -773,13 +819,14 @@ fn exit_gammas(
     seed_hi: Extreme,
     outside: &mut Vec<u32>,
 ) -> Option<Gammas> {
-    let (mut lo, mut hi) = (seed_lo, seed_hi);
+    let (mut lo, mut hi) = (Key::of(seed_lo), Key::of(seed_hi));
     // Absorbs arc i if it touches [lo, hi]; arcs once absorbed stay inside (the arc only
     // grows), so later passes scan only the arcs left `outside`, in input order.
-    let absorb = |lo: &mut Extreme, hi: &mut Extreme, i: usize| {
+    let absorb = |lo: &mut Key, hi: &mut Key, i: usize| {
         let a = &cones[i];
-        let touches = lo.value <= a.end + MERGE_TOLERANCE;
-        let touches_wrapped = a.start + 4.0 <= hi.value + MERGE_TOLERANCE;
+        let touches = lo.bits <= (a.end + MERGE_TOLERANCE).to_bits();
+        let touches_wrapped =
+            (a.start + 4.0).to_bits() <= (f64::from_bits(hi.bits) + MERGE_TOLERANCE).to_bits();
         lo.take_lower(a.start, i, touches);
         hi.take_higher(a.end, i, touches);
         hi.take_higher(a.end + 4.0, i, touches_wrapped);
@@ -791,7 +838,7 @@ fn exit_gammas(
     outside.clear();
     outside.resize(cones.len(), 0);
     for pass in 0..MAX_PASSES {
-        let (lo_before, hi_before) = (lo.value, hi.value);
+        let (lo_before, hi_before) = (lo.bits, hi.bits);
         let mut kept = 0;
         if pass == 0 {
             for i in 0..cones.len() {
@@ -808,8 +855,9 @@ fn exit_gammas(
             }
         }
         outside.truncate(kept);
+        let (lo, hi) = (lo.extreme(), hi.extreme());
         let full_circle = hi.value - lo.value >= 4.0 - MERGE_TOLERANCE;
-        if full_circle || (lo.value == lo_before && hi.value == hi_before) {
+        if full_circle || (lo.value.to_bits() == lo_before && hi.value.to_bits() == hi_before) {
             // The arcs left outside, in input order: the gap beyond the left exit ends at
             // the smallest start, the gap beyond the right exit at the largest end.
             let mut beyond_left = Extreme::lowest_start();
