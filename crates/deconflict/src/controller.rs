@@ -171,6 +171,10 @@ impl Controller {
         sensed: &[Sensed],
         first_index: usize,
     ) -> Result<usize, Error> {
+        // A list's second run, and a shared list's first for vehicle 0, are empty.
+        if sensed.is_empty() {
+            return Ok(0);
+        }
         cone_pass(
             self.kernel,
             &mut self.cones,
