@@ -7,7 +7,7 @@
 //! bit-identical whatever the number of threads.
 
 use deconflict::pair::Relative;
-use deconflict::{Params, Sensed, Sensing, Vec2, VehicleState};
+use deconflict::{Heading, Params, Sensed, Sensing, Vec2, VehicleState};
 use rayon::prelude::*;
 
 use std::sync::Mutex;
@@ -168,19 +168,21 @@ pub struct World {
     /// Buffers for the work items running at once (one per thread, not per item), taken
     /// and returned by each item.
     workers: Mutex<Vec<Worker>>,
-    /// Each vehicle as the others sense it at the current step, computed before the
-    /// neighbour pass: one `sin_cos` per vehicle, not one per pair, and none in the control
-    /// call. With all-to-all sensing and equal radii, this is the one list everyone senses,
-    /// each vehicle skipping its own entry; otherwise pairs copy entries with their d_sep.
+    /// Each vehicle's heading and e(ψ) at the current step, computed before the neighbour
+    /// pass: one `sin_cos` per vehicle, not one per pair, and none in the control call. A
+    /// pair's [`Sensed`] entry is built from the state and this (24 bytes per vehicle
+    /// instead of a 56-byte entry).
+    headings: Vec<Heading>,
+    /// With all-to-all sensing and equal radii, the one list everyone senses, each vehicle
+    /// skipping its own entry (empty otherwise).
     sensed: Vec<Sensed>,
     /// The separation of every pair, when all radii are equal.
     pair_d_sep: Option<f64>,
     /// Colliding-pair runs of this step: (first vehicle, worker, start, end).
     segments: Vec<(usize, usize, usize, usize)>,
-    /// Pairs that may come closer inside the coming step than at its ends (gathered from
-    /// the workers), and their swept closest approaches (see [`World::sweep_close_pairs`]).
-    close: Vec<ClosePair>,
-    approaches: Vec<Option<(f64, f64)>>,
+    /// The swept closest approach of each of the workers' close pairs, in worker order
+    /// (NaN: none inside the step; see [`World::sweep_close_pairs`]).
+    approaches: Vec<f64>,
     /// Pairs found inside their separation only between two instants, this step.
     dips: Vec<(u32, u32)>,
     /// Keeping the storage order spatial as vehicles fly ([`World::keep_spatial_order`]).
@@ -253,14 +255,12 @@ struct Worker {
 /// A sensed pair (i, j > i), inside its separation or not, that the coming step may bring
 /// inside its separation or below the closest approach so far: within `max(d_sep, closest
 /// so far) + (v_i + v_j) Δt` at the start of the step (no pair moves more than that apart or
-/// together in Δt).
+/// together in Δt). Its separation and whether it is inside it are recomputed from the
+/// states when it is swept (the same operations on the same bits), so a pair is 8 bytes.
 #[derive(Clone, Copy, Debug)]
 struct ClosePair {
     i: u32,
     j: u32,
-    d_sep: f64,
-    /// Inside its separation at the start of the step.
-    inside: bool,
 }
 
 impl Worker {
@@ -279,7 +279,9 @@ impl Worker {
 /// The read-only snapshot every vehicle decides from.
 struct StepContext<'a> {
     states: &'a [VehicleState],
-    /// Every vehicle as sensed (`World::sensed`).
+    /// Every vehicle's heading and e(ψ) (`World::headings`).
+    headings: &'a [Heading],
+    /// The list everyone senses, when `shared` (`World::sensed`).
     sensed: &'a [Sensed],
     /// `sensed` is the list everyone senses (all-to-all, equal radii).
     shared: bool,
@@ -289,6 +291,8 @@ struct StepContext<'a> {
     range: Option<f64>,
     /// Every pair's separation when all radii are equal (r + r, the same bits as r_i + r_j).
     pair_d_sep: Option<f64>,
+    /// The d_sep of a vehicle's own entry: `pair_d_sep`, else the parameters' d_sep.
+    own_d_sep: f64,
     params: Params,
     at: PairObservation,
     /// The closest approach of the run before this instant (∞ at first).
@@ -325,9 +329,10 @@ impl StepContext<'_> {
         let states = self.states;
         let own = &states[i];
         let vehicle = &self.vehicles[i];
-        let own_entry = &self.sensed[i];
+        let heading = self.headings[i];
         let sweep_dt = if self.at.last { 0.0 } else { self.at.dt };
-        let mut pairs = PairScan::new(i, own, own_entry.velocity(), sweep_dt, self.prior_min);
+        let velocity = heading.direction() * own.speed;
+        let mut pairs = PairScan::new(i, own, velocity, sweep_dt, self.prior_min);
         // The pair observations (true states); then what the vehicle senses.
         if self.shared {
             for (j, n) in self.sensed.iter().enumerate() {
@@ -369,15 +374,21 @@ impl StepContext<'_> {
             // The neighbour list and this instant's pair observations, in one pass.
             w.sensed.clear();
             for &j in ids.iter() {
-                let n = self.sensed[j as usize].with_d_sep(match self.pair_d_sep {
-                    Some(d) => d,
-                    None => vehicle.radius + self.vehicles[j as usize].radius,
-                });
+                let j_ = j as usize;
+                let n = Sensed::with_heading(
+                    &states[j_],
+                    self.headings[j_],
+                    match self.pair_d_sep {
+                        Some(d) => d,
+                        None => vehicle.radius + self.vehicles[j_].radius,
+                    },
+                );
                 pairs.observe(j, &n, &mut w.pairs, &mut w.close);
                 w.sensed.push(n);
             }
         }
         let estimate;
+        let own_entry;
         let (own, sensing) = match self.sensor {
             // Imperfect sensing: the sensor's picture and the navigation estimate.
             Some((sensor, snapshot, grid)) => {
@@ -402,7 +413,11 @@ impl StepContext<'_> {
                 (&estimate, Sensing::list(&w.sensed))
             }
             None if self.shared => (own, Sensing::shared(self.sensed, i)),
-            None => (own, Sensing::list(&w.sensed).with_own(own_entry)),
+            None => {
+                // The own entry as `Sensed::new(own, d_sep)` would build it (d_sep unused).
+                own_entry = Sensed::with_heading(own, heading, self.own_d_sep);
+                (own, Sensing::list(&w.sensed).with_own(&own_entry))
+            }
         };
         let mut step = pairs.finish();
         let t = self.at.t;
@@ -510,8 +525,6 @@ impl PairScan {
                 close.push(ClosePair {
                     i: self.i as u32,
                     j,
-                    d_sep,
-                    inside,
                 });
             }
         }
@@ -561,10 +574,10 @@ impl World {
             metrics: Metrics::new(&vehicles),
             warnings: Vec::new(),
             workers: Mutex::new(Vec::new()),
+            headings: Vec::new(),
             sensed: Vec::new(),
             pair_d_sep,
             segments: Vec::new(),
-            close: Vec::new(),
             approaches: Vec::new(),
             dips: Vec::new(),
             order: SpatialOrder {
@@ -721,21 +734,20 @@ impl World {
         Ok(())
     }
 
-    /// Every vehicle as the others sense it, and the grid when a range is set.
+    /// Every vehicle's heading vector (and the shared list), and the grid when a range is
+    /// set.
     fn sense_all(&mut self) {
         let n = self.states.len();
         let params = self.settings.params;
-        // Every vehicle as sensed, in vehicle order (sequential memory, parallel): one
-        // sin_cos per vehicle rather than one per pair; meanwhile, the grid rebuild on
-        // another thread. With equal radii every pair's d_sep is set here (the shared list).
-        let placeholder = Sensed::new(&VehicleState::at(0.0, 0.0), 1.0);
-        self.sensed.resize(n, placeholder);
-        let (states, sensed, grid) = (&self.states, &mut self.sensed, &mut self.grid);
+        // Every vehicle's e(ψ), in vehicle order (sequential memory, parallel): one sin_cos
+        // per vehicle rather than one per pair; meanwhile, the grid rebuild on another
+        // thread.
+        self.headings.resize(n, Heading::new(0.0));
+        let (states, headings, grid) = (&self.states, &mut self.headings, &mut self.grid);
         let range = self.settings.sensing_range;
-        let d_sep = self.pair_d_sep.unwrap_or(params.d_sep);
-        let direction = |first: usize, out: &mut [Sensed]| {
-            for (e, s) in out.iter_mut().zip(&states[first..]) {
-                *e = Sensed::new(s, d_sep);
+        let direction = |first: usize, out: &mut [Heading]| {
+            for (h, s) in out.iter_mut().zip(&states[first..]) {
+                *h = Heading::new(s.heading);
             }
         };
         let rebuild_grid = |grid: &mut Grid| {
@@ -745,10 +757,30 @@ impl World {
         };
         if n <= CHUNK {
             rebuild_grid(grid);
-            direction(0, sensed);
+            direction(0, headings);
         } else {
-            rayon::join(|| rebuild_grid(grid), || for_each_chunk(sensed, direction));
+            rayon::join(
+                || rebuild_grid(grid),
+                || for_each_chunk(headings, direction),
+            );
         }
+        // All-to-all with equal radii: the one list everyone senses, every pair's d_sep set
+        // here (the same bits as `Sensed::new(state, d_sep)`).
+        self.sensed.clear();
+        if self.shares_one_list() {
+            let d_sep = self.pair_d_sep.unwrap_or(params.d_sep);
+            self.sensed.extend(
+                self.states
+                    .iter()
+                    .zip(&self.headings)
+                    .map(|(s, &h)| Sensed::with_heading(s, h, d_sep)),
+            );
+        }
+    }
+
+    /// Every vehicle senses the same list (all-to-all, equal radii).
+    fn shares_one_list(&self) -> bool {
+        self.settings.sensing_range.is_none() && self.pair_d_sep.is_some()
     }
 
     /// Each vehicle's command and pair observations, in parallel work items.
@@ -757,13 +789,15 @@ impl World {
         let params = self.settings.params;
         let ctx = StepContext {
             states: &self.states,
+            headings: &self.headings,
             sensed: &self.sensed,
-            shared: self.settings.sensing_range.is_none() && self.pair_d_sep.is_some(),
+            shared: self.shares_one_list(),
             vehicles: &self.vehicles,
             grid: &self.grid,
             policy: &*self.policy,
             range: self.settings.sensing_range,
             pair_d_sep: self.pair_d_sep,
+            own_d_sep: self.pair_d_sep.unwrap_or(params.d_sep),
             params,
             at,
             prior_min: self
@@ -830,10 +864,6 @@ impl World {
             .iter()
             .flat_map(|&(_, k, a, b)| workers[k].pairs[a..b].iter().copied());
         self.metrics.combine(at, pairs);
-        self.close.clear();
-        for w in workers.iter() {
-            self.close.extend_from_slice(&w.close);
-        }
         drop(workers);
         if !at.last {
             self.sweep_close_pairs(at);
@@ -861,13 +891,28 @@ impl World {
             .metrics
             .min_separation()
             .map_or(f64::INFINITY, |m| m.distance);
-        let (states, steps, sensed) = (&self.states, &self.steps, &self.sensed);
-        let sweep = |c: &ClosePair| -> Option<(f64, f64)> {
+        let (states, steps, headings) = (&self.states, &self.steps, &self.headings);
+        let (vehicles, pair_d_sep) = (&self.vehicles, self.pair_d_sep);
+        // The pair's separation and whether it is inside it at the start of the step, as the
+        // neighbour pass computed them (the same operations on the same bits).
+        let separation = |c: &ClosePair| -> (f64, bool) {
+            let (i, j) = (c.i as usize, c.j as usize);
+            let d_sep = pair_d_sep.unwrap_or(vehicles[i].radius + vehicles[j].radius);
+            let r = states[j].position - states[i].position;
+            (d_sep, r.length_squared() < d_sep * d_sep)
+        };
+        let approach = |c: &ClosePair| {
+            let (i, j) = (c.i as usize, c.j as usize);
+            let (u_a, u_b) = (steps[i].command.u, steps[j].command.u);
+            closest_approach_within_step(&states[i], u_a, &states[j], u_b, dt)
+        };
+        // The closest approach inside the step, NaN where there is none to sweep.
+        let sweep = |c: &ClosePair| -> f64 {
             let (i, j) = (c.i as usize, c.j as usize);
             let (a, b) = (&states[i], &states[j]);
             let (u_a, u_b) = (steps[i].command.u, steps[j].command.u);
             let r = b.position - a.position;
-            let w = sensed[j].velocity() - sensed[i].velocity();
+            let w = headings[j].direction() * b.speed - headings[i].direction() * a.speed;
             let ww = w.length_squared();
             let tau = if ww > 0.0 {
                 (-r.dot(w) / ww).clamp(0.0, dt)
@@ -878,48 +923,62 @@ impl World {
                 // Flying straight, the pair would be closest at an end of the step; on the
                 // arcs it is then within M Δt² of that end's distance, which the instants
                 // sample (|r(τ) − (r₀ + ṙ₀ τ)| ≤ M τ²/2 at both τ and Δt).
-                return None;
+                return f64::NAN;
             }
             let curvature = a.speed * u_a.abs() + b.speed * u_b.abs();
             let straight = (r + w * tau).length() - 0.5 * curvature * dt * dt;
             // Outside d_sep a pair matters if it can dip inside or below the minimum so far;
             // inside (a collision already counted) only if it can go below the minimum.
-            let limit = if c.inside {
-                so_far
-            } else {
-                c.d_sep.max(so_far)
-            };
+            let (d_sep, inside) = separation(c);
+            let limit = if inside { so_far } else { d_sep.max(so_far) };
             if straight >= limit {
-                return None;
+                return f64::NAN;
             }
-            closest_approach_within_step(a, u_a, b, u_b, dt).map(|h| (h.distance, h.offset))
+            approach(c).map_or(f64::NAN, |h| h.distance)
         };
+        // Swept where the workers gathered them (no copy of the list): each worker's pairs
+        // in parallel when there are many, into one slot per pair.
+        let workers = lock(&self.workers);
+        let total = workers.iter().map(|w| w.close.len()).sum();
         self.approaches.clear();
-        self.approaches.resize(self.close.len(), None);
-        if self.close.len() <= CHUNK {
-            for (slot, c) in self.approaches.iter_mut().zip(&self.close) {
-                *slot = sweep(c);
+        self.approaches.resize(total, f64::NAN);
+        let mut from = 0;
+        for w in workers.iter() {
+            let slots = &mut self.approaches[from..from + w.close.len()];
+            from += w.close.len();
+            if w.close.len() <= CHUNK {
+                for (slot, c) in slots.iter_mut().zip(&w.close) {
+                    *slot = sweep(c);
+                }
+            } else {
+                slots
+                    .par_iter_mut()
+                    .zip(w.close.par_iter())
+                    .for_each(|(slot, c)| *slot = sweep(c));
             }
-        } else {
-            self.approaches
-                .par_iter_mut()
-                .zip(self.close.par_iter())
-                .for_each(|(slot, c)| *slot = sweep(c));
         }
-        let mut best: Option<(f64, f64, u32, u32)> = None;
+        // Each pair is listed once, so the closest (ties by lower then higher index) and the
+        // sorted dips do not depend on the order of the workers.
+        let mut best: Option<(f64, u32, u32, ClosePair)> = None;
         self.dips.clear();
-        for (c, hit) in self.close.iter().zip(&self.approaches) {
-            let Some((distance, offset)) = *hit else {
+        let close = workers.iter().flat_map(|w| w.close.iter());
+        for (c, &distance) in close.zip(&self.approaches) {
+            if distance.is_nan() {
                 continue;
-            };
-            let key = (distance, c.i.min(c.j), c.i.max(c.j));
-            if best.is_none_or(|b| (key.0, key.1, key.2) < (b.0, b.2, b.3)) {
-                best = Some((distance, offset, key.1, key.2));
             }
-            if distance < c.d_sep && !c.inside {
+            let key = (distance, c.i.min(c.j), c.i.max(c.j));
+            if best.is_none_or(|b| key < (b.0, b.1, b.2)) {
+                best = Some((key.0, key.1, key.2, *c));
+            }
+            let (d_sep, inside) = separation(c);
+            if distance < d_sep && !inside {
                 self.dips.push((c.i, c.j));
             }
         }
+        drop(workers);
+        // The closest pair's offset: the same sweep again, so the same bits.
+        let best =
+            best.and_then(|(_, lo, hi, c)| approach(&c).map(|h| (h.distance, h.offset, lo, hi)));
         self.dips.sort_unstable();
         self.metrics.combine_interior(at, best, &self.dips);
     }

@@ -87,7 +87,7 @@ pub use law::{control_function, Piece};
 pub use live::{Exit, Live};
 pub use monitor::{discrete_step_bound, dt_margin_params, premises, Premises, MONITOR_SPEED_FLOOR};
 pub use params::{Params, Saturation};
-pub use sensing::{Sensed, Sensing};
+pub use sensing::{Heading, Sensed, Sensing};
 pub use state::{VehicleState, MAX_MAGNITUDE};
 pub use union::{Gammas, Situation, TaggedArc, Turn, UnitedArc};
 

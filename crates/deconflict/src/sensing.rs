@@ -44,6 +44,21 @@ impl Sensed {
         }
     }
 
+    /// Vehicle `state` with its heading vector already computed (no trigonometry): the
+    /// same bits as [`Sensed::new`]`(state, d_sep)` when `heading` is
+    /// [`Heading::new`]`(state.heading)`. The heading ψ_j is taken from `heading`, not from
+    /// `state`, so that the entry's heading and e(ψ_j) always agree.
+    #[inline]
+    pub fn with_heading(state: &VehicleState, heading: Heading, d_sep: f64) -> Self {
+        Sensed {
+            position: state.position,
+            heading: heading.angle,
+            speed: state.speed,
+            direction: heading.direction,
+            d_sep,
+        }
+    }
+
     /// The same vehicle with another separation (no trigonometry: a simulator makes one
     /// `Sensed` per vehicle and step, then sets each pair's d_sep).
     #[inline]
@@ -93,6 +108,39 @@ impl Sensed {
     #[inline]
     pub fn d_sep(&self) -> f64 {
         self.d_sep
+    }
+}
+
+/// A heading ψ with its unit vector e(ψ) = (cos ψ, sin ψ), computed once: what a simulator
+/// keeps per vehicle and step to build [`Sensed`] entries without trigonometry
+/// ([`Sensed::with_heading`]), in 24 bytes instead of a whole 56-byte entry. Both are
+/// derived from ψ inside, so they cannot disagree.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Heading {
+    angle: f64,
+    direction: Vec2,
+}
+
+impl Heading {
+    /// ψ (rad) and e(ψ), the same bits as [`Vec2::from_angle`] (one `sin_cos`).
+    #[inline]
+    pub fn new(angle: f64) -> Self {
+        Heading {
+            angle,
+            direction: Vec2::from_angle(angle),
+        }
+    }
+
+    /// ψ, rad.
+    #[inline]
+    pub fn angle(&self) -> f64 {
+        self.angle
+    }
+
+    /// e(ψ).
+    #[inline]
+    pub fn direction(&self) -> Vec2 {
+        self.direction
     }
 }
 

@@ -4,7 +4,7 @@
 //! equal-speed edge at ψ_j.
 
 use deconflict::reference::gammas;
-use deconflict::{Controller, Params, Sensed, Sensing, VehicleState};
+use deconflict::{Controller, Heading, Params, Sensed, Sensing, VehicleState};
 use proptest::prelude::*;
 
 use crate::support::config;
@@ -45,6 +45,12 @@ proptest! {
         // A `Sensed` rebuilt from its state is the same vehicle (derived fields included).
         let rebuilt: Vec<Sensed> = sensed.iter().map(|s| Sensed::new(&s.state(), s.d_sep())).collect();
         prop_assert_eq!(&rebuilt, &sensed);
+        // Built from a precomputed heading vector: the same bits (Debug tells -0.0 from 0.0).
+        let cached: Vec<Sensed> = sensed
+            .iter()
+            .map(|s| Sensed::with_heading(&s.state(), Heading::new(s.heading()), s.d_sep()))
+            .collect();
+        prop_assert_eq!(format!("{cached:?}"), format!("{sensed:?}"));
         // The united arcs (built on demand) cover exactly the headings some cone covers,
         // away from edges (1e-6 rad, as in cone_membership).
         let cones: Vec<_> = controller.cones().collect();
