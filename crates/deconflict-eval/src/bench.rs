@@ -11,7 +11,7 @@ use deconflict::{Controller, Params, Sensed, Sensing, Vec2, VehicleState};
 use serde::Serialize;
 
 use deconflict_baselines::Orca;
-use deconflict_sim::{Scenario, SimError, SplitMix64};
+use deconflict_sim::{Scenario, SimError, SplitMix64, World};
 
 use crate::summary::median;
 
@@ -221,15 +221,22 @@ pub fn resident_bytes() -> Option<usize> {
     Some(pages * 4096)
 }
 
-/// Resident bytes per vehicle of a world of `n` after a few steps.
-pub fn bytes_per_vehicle(n: usize) -> Result<Option<f64>, SimError> {
-    let before = resident_bytes();
+/// The world [`bytes_per_vehicle`] measures: the scale scenario of `n` vehicles after two
+/// steps.
+pub fn measured_world(n: usize) -> Result<World, SimError> {
     let scenario = scale_scenario(n, false)?;
     let mut world = scenario.world()?;
     for _ in 0..2 {
         world.decide()?;
         world.integrate();
     }
+    Ok(world)
+}
+
+/// Resident bytes per vehicle of a world of `n` after a few steps ([`measured_world`]).
+pub fn bytes_per_vehicle(n: usize) -> Result<Option<f64>, SimError> {
+    let before = resident_bytes();
+    let world = measured_world(n)?;
     let after = resident_bytes();
     let per = match (before, after) {
         (Some(b), Some(a)) => Some(a.saturating_sub(b) as f64 / n as f64),
