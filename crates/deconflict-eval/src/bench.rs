@@ -11,7 +11,7 @@ use deconflict::{Controller, Params, Sensed, Sensing, Vec2, VehicleState};
 use serde::Serialize;
 
 use deconflict_baselines::Orca;
-use deconflict_sim::{Scenario, SimError, SplitMix64};
+use deconflict_sim::{Avoidance, Scenario, SimError, SplitMix64, World};
 
 use crate::summary::median;
 
@@ -187,12 +187,25 @@ pub fn step_cost(
     steps: usize,
     all_to_all: bool,
 ) -> Result<StepCost, SimError> {
+    let policy = scale_scenario(n, all_to_all)?.policy();
+    step_cost_with(n, threads, steps, all_to_all, policy)
+}
+
+/// [`step_cost`] with the scale scenario flown by `policy` (a profiling aid: a policy that
+/// does no work leaves the cost of the step around the control call).
+pub fn step_cost_with(
+    n: usize,
+    threads: usize,
+    steps: usize,
+    all_to_all: bool,
+    policy: Box<dyn Avoidance>,
+) -> Result<StepCost, SimError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .map_err(|e| SimError::invalid("threads", e.to_string()))?;
     let scenario = scale_scenario(n, all_to_all)?;
-    let mut world = scenario.world()?;
+    let mut world = World::with_policy(scenario.settings, scenario.vehicles()?, policy)?;
     pool.install(|| -> Result<StepCost, SimError> {
         world.decide()?;
         world.integrate();

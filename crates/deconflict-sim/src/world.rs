@@ -330,11 +330,10 @@ impl StepContext<'_> {
         let mut pairs = PairScan::new(i, own, own_entry.velocity(), sweep_dt, self.prior_min);
         // The pair observations (true states); then what the vehicle senses.
         if self.shared {
-            for (j, n) in self.sensed.iter().enumerate() {
-                if j != i {
-                    pairs.observe(j as u32, n, &mut w.pairs, &mut w.close);
-                }
-            }
+            // One list for everyone: the entries below and above the own one.
+            let (below, rest) = self.sensed.split_at(i.min(self.sensed.len()));
+            let above = rest.get(1..).unwrap_or_default();
+            pairs.observe_all(0, below, 1 + i as u32, above, &mut w.pairs, &mut w.close);
         } else {
             let ids = &mut w.ids;
             ids.clear();
@@ -344,38 +343,41 @@ impl StepContext<'_> {
                     let r2 = r * r;
                     for run in self.grid.candidate_runs(own.position) {
                         // Branch-free filter: whether a candidate is in range is a coin flip
-                        // to the branch predictor.
+                        // to the branch predictor. The run is copied in first, so that each
+                        // kept index is written over a slot already read.
                         let from = ids.len();
-                        let need = from + run.len();
-                        if ids.capacity() < need {
-                            // Headroom, up to everyone: candidates outnumber neighbours,
-                            // and grow as traffic converges.
-                            ids.reserve((2 * need).min(states.len()).max(need) - from);
-                        }
-                        let mut kept = from;
                         ids.extend_from_slice(run);
-                        for m in from..ids.len() {
-                            let j = ids[m];
+                        let out = &mut ids[from..];
+                        let mut kept = 0;
+                        for &j in run {
                             let d = states[j as usize].position - own.position;
-                            ids[kept] = j;
-                            kept += usize::from((d.length_squared() < r2) & (j as usize != i));
+                            out[kept] = j;
+                            kept += usize::from(d.length_squared() < r2);
                         }
-                        ids.truncate(kept);
+                        ids.truncate(from + kept);
                     }
                     // Index order, as in all-to-all mode: identical inputs give identical bits.
                     ids.sort_unstable();
+                    // The own entry (a candidate of its own cell, at distance 0) goes.
+                    let k = ids.partition_point(|&j| (j as usize) < i);
+                    if ids.get(k).is_some_and(|&j| j as usize == i) {
+                        ids.remove(k);
+                    }
                 }
             }
-            // The neighbour list and this instant's pair observations, in one pass.
+            // The neighbour list with each pair's d_sep, then this instant's pair
+            // observations on it.
             w.sensed.clear();
-            for &j in ids.iter() {
-                let n = self.sensed[j as usize].with_d_sep(match self.pair_d_sep {
-                    Some(d) => d,
-                    None => vehicle.radius + self.vehicles[j as usize].radius,
-                });
-                pairs.observe(j, &n, &mut w.pairs, &mut w.close);
-                w.sensed.push(n);
+            let all = self.sensed;
+            match self.pair_d_sep {
+                Some(d) => w
+                    .sensed
+                    .extend(ids.iter().map(|&j| all[j as usize].with_d_sep(d))),
+                None => w.sensed.extend(ids.iter().map(|&j| {
+                    all[j as usize].with_d_sep(vehicle.radius + self.vehicles[j as usize].radius)
+                })),
             }
+            pairs.observe_list(ids, &w.sensed, &mut w.pairs, &mut w.close);
         }
         let estimate;
         let (own, sensing) = match self.sensor {
@@ -471,8 +473,69 @@ impl PairScan {
         self.step
     }
 
+    /// Observes the neighbours `below` (indices `first_below..`, all below the own index)
+    /// and then `above` (indices `first_above..`, all above it), in index order.
     #[inline]
-    fn observe(
+    fn observe_all(
+        &mut self,
+        first_below: u32,
+        below: &[Sensed],
+        first_above: u32,
+        above: &[Sensed],
+        pairs: &mut Vec<(u32, u32)>,
+        close: &mut Vec<ClosePair>,
+    ) {
+        self.step.sensed += (below.len() + above.len()) as u32;
+        for (j, n) in (first_below..).zip(below) {
+            self.observe_below(j, n);
+        }
+        for (j, n) in (first_above..).zip(above) {
+            self.observe_above(j, n, pairs, close);
+        }
+    }
+
+    /// Observes the neighbours `ids` (increasing, without the own index) with their entries
+    /// `list` (same length).
+    #[inline]
+    fn observe_list(
+        &mut self,
+        ids: &[u32],
+        list: &[Sensed],
+        pairs: &mut Vec<(u32, u32)>,
+        close: &mut Vec<ClosePair>,
+    ) {
+        let k = ids.partition_point(|&j| (j as usize) < self.i);
+        let (ids_below, ids_above) = ids.split_at(k);
+        let (below, above) = list.split_at(k.min(list.len()));
+        self.step.sensed += (below.len() + above.len()) as u32;
+        for (&j, n) in ids_below.iter().zip(below) {
+            self.observe_below(j, n);
+        }
+        for (&j, n) in ids_above.iter().zip(above) {
+            self.observe_above(j, n, pairs, close);
+        }
+    }
+
+    /// A neighbour j < i: the nearest and the conflict (the pair's collision and close-pair
+    /// entries are vehicle j's to record).
+    #[inline(always)]
+    fn observe_below(&mut self, j: u32, n: &Sensed) {
+        let r = n.position() - self.position;
+        let d_sep = n.d_sep();
+        let d_sq = r.length_squared();
+        if d_sq < self.nearest_sq {
+            self.nearest_sq = d_sq;
+            self.step.nearest_index = j;
+        }
+        let inside = d_sq < d_sep * d_sep;
+        if !inside && !self.step.conflicted {
+            self.observe_conflict(r, n, d_sep);
+        }
+    }
+
+    /// A neighbour j > i: the nearest, the collision, the close pair and the conflict.
+    #[inline(always)]
+    fn observe_above(
         &mut self,
         j: u32,
         n: &Sensed,
@@ -480,7 +543,6 @@ impl PairScan {
         close: &mut Vec<ClosePair>,
     ) {
         let step = &mut self.step;
-        step.sensed += 1;
         let r = n.position() - self.position;
         let d_sep = n.d_sep();
         let d_sq = r.length_squared();
@@ -489,11 +551,11 @@ impl PairScan {
             step.nearest_index = j;
         }
         let inside = d_sq < d_sep * d_sep;
-        if inside && j as usize > self.i {
+        if inside {
             step.collisions_above += 1;
             pairs.push((self.i as u32, j));
         }
-        if j as usize > self.i && self.sweep_dt > 0.0 {
+        if self.sweep_dt > 0.0 {
             // Inside the step the pair can matter only if it can get below d_sep or below
             // the closest approach (which is at most this vehicle's nearest distance now).
             // A pair already inside can only matter for the minimum, which is at most the
@@ -515,17 +577,23 @@ impl PairScan {
                 });
             }
         }
-        if !inside && !step.conflicted {
-            let v = self.velocity - n.velocity();
-            let floor = RELATIVE_SPEED_FLOOR
-                * RELATIVE_SPEED_FLOOR
-                * (self.speed_sq + n.velocity().length_squared());
-            let pair = Relative {
-                position: r,
-                velocity: v,
-            };
-            step.conflicted = v.length_squared() > floor && pair.is_conflict(d_sep);
+        if !inside && !self.step.conflicted {
+            self.observe_conflict(r, n, d_sep);
         }
+    }
+
+    /// Definition 2 for a pair outside its separation, at relative position `r`.
+    #[inline(always)]
+    fn observe_conflict(&mut self, r: Vec2, n: &Sensed, d_sep: f64) {
+        let v = self.velocity - n.velocity();
+        let floor = RELATIVE_SPEED_FLOOR
+            * RELATIVE_SPEED_FLOOR
+            * (self.speed_sq + n.velocity().length_squared());
+        let pair = Relative {
+            position: r,
+            velocity: v,
+        };
+        self.step.conflicted = v.length_squared() > floor && pair.is_conflict(d_sep);
     }
 }
 
