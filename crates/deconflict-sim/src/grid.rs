@@ -174,6 +174,50 @@ impl Grid {
         })
     }
 
+    /// Writes to `out`, in increasing order, the indices j of the states whose position is
+    /// closer to that of `states[i]` than √`r2` (squared distance below `r2`), `i` itself
+    /// included if it is (it is, at distance 0, unless `r2` is 0 or the position is NaN),
+    /// and returns where `i` is in `out`. The grid must have been built over the positions
+    /// of `states` with cells of side ≥ √`r2`.
+    ///
+    /// # Runtime
+    /// O(c) for c candidates in the 3×3 cells around `states[i]`, plus a sort of the k kept
+    /// when the storage order is not the cell order (O(k log k)).
+    #[inline(never)]
+    pub(crate) fn neighbours_of(
+        &self,
+        i: usize,
+        states: &[VehicleState],
+        r2: f64,
+        out: &mut Vec<u32>,
+    ) -> Option<usize> {
+        out.clear();
+        let p = states.get(i)?.position;
+        let mut runs: [&[u32]; 3] = [&[]; 3];
+        for (slot, run) in runs.iter_mut().zip(self.candidate_runs(p)) {
+            *slot = run;
+        }
+        out.resize(runs.iter().map(|r| r.len()).sum(), 0);
+        // Branch-free filter: whether a candidate is in range is a coin flip to the branch
+        // predictor, so every candidate is written and the end advances by the test.
+        let mut kept = 0;
+        for run in runs {
+            for &j in run {
+                let d = states[j as usize].position - p;
+                out[kept] = j;
+                kept += usize::from(d.length_squared() < r2);
+            }
+        }
+        out.truncate(kept);
+        // Index order: identical inputs give identical bits, and a range covering everyone
+        // gives the all-to-all list. Stored in cell order (as a re-sorted world is), the
+        // candidates come sorted already.
+        if !out.is_sorted() {
+            out.sort_unstable();
+        }
+        out.binary_search(&(i as u32)).ok()
+    }
+
     /// Point indices in cell order (row by row), increasing within a cell: a visiting order
     /// in which consecutive points are spatial neighbours.
     pub fn order(&self) -> &[u32] {

@@ -336,48 +336,35 @@ impl StepContext<'_> {
             pairs.observe_all(0, below, 1 + i as u32, above, &mut w.pairs, &mut w.close);
         } else {
             let ids = &mut w.ids;
-            ids.clear();
-            match self.range {
-                None => ids.extend((0..states.len() as u32).filter(|&j| j as usize != i)),
-                Some(r) => {
-                    let r2 = r * r;
-                    for run in self.grid.candidate_runs(own.position) {
-                        // Branch-free filter: whether a candidate is in range is a coin flip
-                        // to the branch predictor. The run is copied in first, so that each
-                        // kept index is written over a slot already read.
-                        let from = ids.len();
-                        ids.extend_from_slice(run);
-                        let out = &mut ids[from..];
-                        let mut kept = 0;
-                        for &j in run {
-                            let d = states[j as usize].position - own.position;
-                            out[kept] = j;
-                            kept += usize::from(d.length_squared() < r2);
-                        }
-                        ids.truncate(from + kept);
-                    }
-                    // Index order, as in all-to-all mode: identical inputs give identical bits.
-                    ids.sort_unstable();
-                    // The own entry (a candidate of its own cell, at distance 0) goes.
-                    let k = ids.partition_point(|&j| (j as usize) < i);
-                    if ids.get(k).is_some_and(|&j| j as usize == i) {
-                        ids.remove(k);
-                    }
+            let own_at = match self.range {
+                None => {
+                    ids.clear();
+                    ids.extend(0..states.len() as u32);
+                    Some(i)
                 }
-            }
+                Some(r) => self.grid.neighbours_of(i, states, r * r, ids),
+            };
+            // The neighbours below and above the own index.
+            let (below, above) = match own_at {
+                Some(k) => (&ids[..k], &ids[k + 1..]),
+                None => ids.split_at(ids.partition_point(|&j| (j as usize) < i)),
+            };
             // The neighbour list with each pair's d_sep, then this instant's pair
             // observations on it.
             w.sensed.clear();
             let all = self.sensed;
-            match self.pair_d_sep {
-                Some(d) => w
-                    .sensed
-                    .extend(ids.iter().map(|&j| all[j as usize].with_d_sep(d))),
-                None => w.sensed.extend(ids.iter().map(|&j| {
-                    all[j as usize].with_d_sep(vehicle.radius + self.vehicles[j as usize].radius)
-                })),
+            for part in [below, above] {
+                match self.pair_d_sep {
+                    Some(d) => w
+                        .sensed
+                        .extend(part.iter().map(|&j| all[j as usize].with_d_sep(d))),
+                    None => w.sensed.extend(part.iter().map(|&j| {
+                        let d_sep = vehicle.radius + self.vehicles[j as usize].radius;
+                        all[j as usize].with_d_sep(d_sep)
+                    })),
+                }
             }
-            pairs.observe_list(ids, &w.sensed, &mut w.pairs, &mut w.close);
+            pairs.observe_list(below, above, &w.sensed, &mut w.pairs, &mut w.close);
         }
         let estimate;
         let (own, sensing) = match self.sensor {
@@ -486,105 +473,111 @@ impl PairScan {
         close: &mut Vec<ClosePair>,
     ) {
         self.step.sensed += (below.len() + above.len()) as u32;
-        for (j, n) in (first_below..).zip(below) {
-            self.observe_below(j, n);
-        }
-        for (j, n) in (first_above..).zip(above) {
-            self.observe_above(j, n, pairs, close);
-        }
+        self.observe_below(first_below.., below);
+        self.observe_above(first_above.., above, pairs, close);
     }
 
-    /// Observes the neighbours `ids` (increasing, without the own index) with their entries
-    /// `list` (same length).
+    /// Observes the neighbours `ids_below` and `ids_above` (increasing, below and above the
+    /// own index) with their entries `list` (in the same order).
     #[inline]
     fn observe_list(
         &mut self,
-        ids: &[u32],
+        ids_below: &[u32],
+        ids_above: &[u32],
         list: &[Sensed],
         pairs: &mut Vec<(u32, u32)>,
         close: &mut Vec<ClosePair>,
     ) {
-        let k = ids.partition_point(|&j| (j as usize) < self.i);
-        let (ids_below, ids_above) = ids.split_at(k);
-        let (below, above) = list.split_at(k.min(list.len()));
+        let (below, above) = list.split_at(ids_below.len().min(list.len()));
         self.step.sensed += (below.len() + above.len()) as u32;
-        for (&j, n) in ids_below.iter().zip(below) {
-            self.observe_below(j, n);
-        }
-        for (&j, n) in ids_above.iter().zip(above) {
-            self.observe_above(j, n, pairs, close);
-        }
+        self.observe_below(ids_below.iter().copied(), below);
+        self.observe_above(ids_above.iter().copied(), above, pairs, close);
     }
 
-    /// A neighbour j < i: the nearest and the conflict (the pair's collision and close-pair
-    /// entries are vehicle j's to record).
-    #[inline(always)]
-    fn observe_below(&mut self, j: u32, n: &Sensed) {
-        let r = n.position() - self.position;
-        let d_sep = n.d_sep();
-        let d_sq = r.length_squared();
-        if d_sq < self.nearest_sq {
-            self.nearest_sq = d_sq;
-            self.step.nearest_index = j;
+    /// Neighbours j < i (indices `ids`, entries `list`): the nearest and the conflict (the
+    /// pair's collision and close-pair entries are vehicle j's to record). Out of line, so
+    /// that the running values stay in registers.
+    #[inline(never)]
+    fn observe_below(&mut self, ids: impl Iterator<Item = u32>, list: &[Sensed]) {
+        let (position, mut nearest_sq) = (self.position, self.nearest_sq);
+        let mut nearest_index = self.step.nearest_index;
+        for (j, n) in ids.zip(list) {
+            let r = n.position() - position;
+            let d_sep = n.d_sep();
+            let d_sq = r.length_squared();
+            if d_sq < nearest_sq {
+                nearest_sq = d_sq;
+                nearest_index = j;
+            }
+            let inside = d_sq < d_sep * d_sep;
+            if !inside && !self.step.conflicted {
+                self.step.conflicted = self.conflict(r, n, d_sep);
+            }
         }
-        let inside = d_sq < d_sep * d_sep;
-        if !inside && !self.step.conflicted {
-            self.observe_conflict(r, n, d_sep);
-        }
+        self.nearest_sq = nearest_sq;
+        self.step.nearest_index = nearest_index;
     }
 
-    /// A neighbour j > i: the nearest, the collision, the close pair and the conflict.
-    #[inline(always)]
+    /// Neighbours j > i (indices `ids`, entries `list`): the nearest, the collision, the
+    /// close pair and the conflict.
+    #[inline(never)]
     fn observe_above(
         &mut self,
-        j: u32,
-        n: &Sensed,
+        ids: impl Iterator<Item = u32>,
+        list: &[Sensed],
         pairs: &mut Vec<(u32, u32)>,
         close: &mut Vec<ClosePair>,
     ) {
-        let step = &mut self.step;
-        let r = n.position() - self.position;
-        let d_sep = n.d_sep();
-        let d_sq = r.length_squared();
-        if d_sq < self.nearest_sq {
-            self.nearest_sq = d_sq;
-            step.nearest_index = j;
-        }
-        let inside = d_sq < d_sep * d_sep;
-        if inside {
-            step.collisions_above += 1;
-            pairs.push((self.i as u32, j));
-        }
-        if self.sweep_dt > 0.0 {
-            // Inside the step the pair can matter only if it can get below d_sep or below
-            // the closest approach (which is at most this vehicle's nearest distance now).
-            // A pair already inside can only matter for the minimum, which is at most the
-            // closest approach before this instant (or, at the first instant, this vehicle's
-            // nearest distance so far).
-            let reach = (self.speed + n.speed()) * self.sweep_dt;
-            let closest = if self.prior_min < f64::INFINITY {
-                self.prior_min
-            } else {
-                self.nearest_sq.sqrt()
-            };
-            let within = if inside { closest } else { d_sep.max(closest) } + reach;
-            if d_sq < within * within {
-                close.push(ClosePair {
-                    i: self.i as u32,
-                    j,
-                    d_sep,
-                    inside,
-                });
+        let (position, mut nearest_sq) = (self.position, self.nearest_sq);
+        let mut nearest_index = self.step.nearest_index;
+        let (i, speed, sweep_dt, prior_min) =
+            (self.i as u32, self.speed, self.sweep_dt, self.prior_min);
+        for (j, n) in ids.zip(list) {
+            let r = n.position() - position;
+            let d_sep = n.d_sep();
+            let d_sq = r.length_squared();
+            if d_sq < nearest_sq {
+                nearest_sq = d_sq;
+                nearest_index = j;
+            }
+            let inside = d_sq < d_sep * d_sep;
+            if inside {
+                self.step.collisions_above += 1;
+                pairs.push((i, j));
+            }
+            if sweep_dt > 0.0 {
+                // Inside the step the pair can matter only if it can get below d_sep or
+                // below the closest approach (which is at most this vehicle's nearest
+                // distance now). A pair already inside can only matter for the minimum,
+                // which is at most the closest approach before this instant (or, at the
+                // first instant, this vehicle's nearest distance so far).
+                let reach = (speed + n.speed()) * sweep_dt;
+                let closest = if prior_min < f64::INFINITY {
+                    prior_min
+                } else {
+                    nearest_sq.sqrt()
+                };
+                let within = if inside { closest } else { d_sep.max(closest) } + reach;
+                if d_sq < within * within {
+                    close.push(ClosePair {
+                        i,
+                        j,
+                        d_sep,
+                        inside,
+                    });
+                }
+            }
+            if !inside && !self.step.conflicted {
+                self.step.conflicted = self.conflict(r, n, d_sep);
             }
         }
-        if !inside && !self.step.conflicted {
-            self.observe_conflict(r, n, d_sep);
-        }
+        self.nearest_sq = nearest_sq;
+        self.step.nearest_index = nearest_index;
     }
 
     /// Definition 2 for a pair outside its separation, at relative position `r`.
     #[inline(always)]
-    fn observe_conflict(&mut self, r: Vec2, n: &Sensed, d_sep: f64) {
+    fn conflict(&self, r: Vec2, n: &Sensed, d_sep: f64) -> bool {
         let v = self.velocity - n.velocity();
         let floor = RELATIVE_SPEED_FLOOR
             * RELATIVE_SPEED_FLOOR
@@ -593,7 +586,7 @@ impl PairScan {
             position: r,
             velocity: v,
         };
-        self.step.conflicted = v.length_squared() > floor && pair.is_conflict(d_sep);
+        v.length_squared() > floor && pair.is_conflict(d_sep)
     }
 }
 

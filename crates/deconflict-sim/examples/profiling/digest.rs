@@ -23,30 +23,31 @@ fn hash_step(h: &mut DefaultHasher, s: &VehicleStep) {
 fn digest(mut world: World, steps: usize) -> Result<u64, SimError> {
     let mut h = DefaultHasher::new();
     let mut flown = 0;
-    world.run(|w| {
-        for (v, s) in w.vehicles().iter().zip(w.states()) {
-            v.id.hash(&mut h);
-            for x in [s.position.x, s.position.y, s.heading, s.speed] {
-                x.to_bits().hash(&mut h);
+    world
+        .run(|w| {
+            for (v, s) in w.vehicles().iter().zip(w.states()) {
+                v.id.hash(&mut h);
+                for x in [s.position.x, s.position.y, s.heading, s.speed] {
+                    x.to_bits().hash(&mut h);
+                }
             }
-        }
-        for s in w.steps() {
-            hash_step(&mut h, s);
-        }
-        flown += 1;
-        if flown > steps {
-            // Stops the run early: the error is caught below.
-            return Err(SimError::invalid("digest", "enough steps"));
-        }
-        Ok(())
-    })
-    .or_else(|e| {
-        if e.to_string().contains("enough steps") {
+            for s in w.steps() {
+                hash_step(&mut h, s);
+            }
+            flown += 1;
+            if flown > steps {
+                // Stops the run early: the error is caught below.
+                return Err(SimError::invalid("digest", "enough steps"));
+            }
             Ok(())
-        } else {
-            Err(e)
-        }
-    })?;
+        })
+        .or_else(|e| {
+            if e.to_string().contains("enough steps") {
+                Ok(())
+            } else {
+                Err(e)
+            }
+        })?;
     let m = world.metrics();
     format!(
         "{:?} {:?} {:?} {} {} {:?}",
@@ -63,10 +64,7 @@ fn digest(mut world: World, steps: usize) -> Result<u64, SimError> {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let threads: usize = std::env::args()
-        .nth(1)
-        .unwrap_or("2".into())
-        .parse()?;
+    let threads: usize = std::env::args().nth(1).unwrap_or("2".into()).parse()?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()?;
