@@ -6,7 +6,6 @@
 //! parallel (rayon); each vehicle's result depends only on the snapshot, so the output is
 //! bit-identical whatever the number of threads.
 
-use deconflict::pair::Relative;
 use deconflict::{Params, Sensed, Sensing, Vec2, VehicleState};
 use rayon::prelude::*;
 
@@ -311,7 +310,7 @@ impl StepContext<'_> {
     ) -> Result<(), SimError> {
         let start = worker.pairs.len();
         for (k, slot) in steps.iter_mut().enumerate() {
-            *slot = self.decide_one(first + k, worker)?;
+            self.decide_one(first + k, worker, slot)?;
         }
         if worker.pairs.len() > start {
             worker.segments.push((first, start, worker.pairs.len()));
@@ -320,8 +319,8 @@ impl StepContext<'_> {
         Ok(())
     }
 
-    /// What vehicle `i` senses, wants and flies.
-    fn decide_one(&self, i: usize, w: &mut Worker) -> Result<VehicleStep, SimError> {
+    /// What vehicle `i` senses, wants and flies, written to `step`.
+    fn decide_one(&self, i: usize, w: &mut Worker, step: &mut VehicleStep) -> Result<(), SimError> {
         let states = self.states;
         let own = &states[i];
         let vehicle = &self.vehicles[i];
@@ -355,9 +354,8 @@ impl StepContext<'_> {
             let all = self.sensed;
             for part in [below, above] {
                 match self.pair_d_sep {
-                    Some(d) => w
-                        .sensed
-                        .extend(part.iter().map(|&j| all[j as usize].with_d_sep(d))),
+                    // Every entry already holds the one pair separation (`sense_all`).
+                    Some(_) => w.sensed.extend(part.iter().map(|&j| all[j as usize])),
                     None => w.sensed.extend(part.iter().map(|&j| {
                         let d_sep = vehicle.radius + self.vehicles[j as usize].radius;
                         all[j as usize].with_d_sep(d_sep)
@@ -393,7 +391,7 @@ impl StepContext<'_> {
             None if self.shared => (own, Sensing::shared(self.sensed, i)),
             None => (own, Sensing::list(&w.sensed).with_own(own_entry)),
         };
-        let mut step = pairs.finish();
+        *step = pairs.finish();
         let t = self.at.t;
         let u_desired = vehicle.desired.desired(own, t);
         if !u_desired.is_finite() {
@@ -414,7 +412,7 @@ impl StepContext<'_> {
         if !vehicle.cooperative {
             step.command.fly_desired(self.params.u_max, u_desired);
         }
-        Ok(step)
+        Ok(())
     }
 }
 
@@ -578,16 +576,27 @@ impl PairScan {
     /// Definition 2 for a pair outside its separation, at relative position `r`.
     #[inline(always)]
     fn conflict(&self, r: Vec2, n: &Sensed, d_sep: f64) -> bool {
-        let v = self.velocity - n.velocity();
+        let velocity = n.velocity();
         let floor = RELATIVE_SPEED_FLOOR
             * RELATIVE_SPEED_FLOOR
-            * (self.speed_sq + n.velocity().length_squared());
-        let pair = Relative {
-            position: r,
-            velocity: v,
-        };
-        v.length_squared() > floor && pair.is_conflict(d_sep)
+            * (self.speed_sq + velocity.length_squared());
+        conflict_outside(r, self.velocity - velocity, d_sep, floor)
     }
+}
+
+/// `|v|² > floor && Relative { position: r, velocity: v }.is_conflict(d_sep)` for a pair
+/// outside its separation (‖r‖² ≥ d_sep², which the caller has tested): the same tests,
+/// cheapest first (about half the pairs are not closing), without the collision test
+/// again. Pure comparisons, so the order does not change the answer
+/// (`conflict_outside_is_relative_is_conflict` holds the two to each other).
+#[inline(always)]
+fn conflict_outside(r: Vec2, v: Vec2, d_sep: f64, floor: f64) -> bool {
+    if r.dot(v) <= 0.0 {
+        return false;
+    }
+    let speed_sq = v.length_squared();
+    let miss = r.cross(v);
+    speed_sq > floor && miss * miss < d_sep * d_sep * speed_sq
 }
 
 impl World {
@@ -1101,4 +1110,61 @@ impl World {
 fn lock(pool: &Mutex<Vec<Worker>>) -> std::sync::MutexGuard<'_, Vec<Worker>> {
     pool.lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+    use deconflict::pair::Relative;
+
+    /// The pair observation's conflict test is Definition 2 as the core writes it
+    /// (`Relative::is_conflict` behind the relative-speed floor), on pairs outside their
+    /// separation: random pairs, and pairs on the edges of every test (not closing, a zero
+    /// relative velocity, a miss distance of exactly d_sep, below and at the floor).
+    #[test]
+    fn conflict_outside_is_relative_is_conflict() {
+        let mut rng = SplitMix64::new(16);
+        let (mut conflicts, mut cases) = (0, 0);
+        for k in 0..200_000 {
+            let d_sep = rng.range(0.1, 3.0);
+            let mut r = Vec2::new(rng.range(-10.0, 10.0), rng.range(-10.0, 10.0));
+            let mut v = Vec2::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+            match k % 6 {
+                // Perpendicular: r·v = 0.
+                1 => v = Vec2::new(-r.y, r.x) * 0.3,
+                // Straight at each other, or a miss of exactly d_sep along an axis.
+                2 => v = r * -0.5,
+                3 => {
+                    r = Vec2::new(-5.0, d_sep);
+                    v = Vec2::new(1.0, 0.0);
+                }
+                4 => v = Vec2::ZERO,
+                // Relative speed around the floor.
+                5 => v = v * 1e-13,
+                _ => {}
+            }
+            if r.length_squared() < d_sep * d_sep {
+                continue;
+            }
+            let floor = RELATIVE_SPEED_FLOOR * RELATIVE_SPEED_FLOOR * rng.range(0.0, 8.0);
+            let pair = Relative {
+                position: r,
+                velocity: v,
+            };
+            let core = v.length_squared() > floor && pair.is_conflict(d_sep);
+            assert_eq!(
+                conflict_outside(r, v, d_sep, floor),
+                core,
+                "{r:?} {v:?} {d_sep}"
+            );
+            conflicts += usize::from(core);
+            cases += 1;
+        }
+        // Both answers occur often.
+        assert!(
+            conflicts > cases / 20 && conflicts < cases / 2,
+            "{conflicts} of {cases}"
+        );
+    }
 }
