@@ -174,6 +174,8 @@ pub struct World {
     sensed: Vec<Sensed>,
     /// The separation of every pair, when all radii are equal.
     pair_d_sep: Option<f64>,
+    /// Twice the largest radius: no pair's separation is larger.
+    widest_pair: f64,
     /// Colliding-pair runs of this step: (first vehicle, worker, start, end).
     segments: Vec<(usize, usize, usize, usize)>,
     /// Pairs that may come closer inside the coming step than at its ends (gathered from
@@ -292,6 +294,9 @@ struct StepContext<'a> {
     at: PairObservation,
     /// The closest approach of the run before this instant (∞ at first).
     prior_min: f64,
+    /// The largest speed and the largest pair separation of the world.
+    fastest: f64,
+    widest: f64,
     /// Imperfect sensing: the model's state, the measured snapshot and the grid over it.
     sensor: Option<(&'a SensorState, &'a [VehicleState], &'a Grid)>,
     /// The step index.
@@ -327,6 +332,12 @@ impl StepContext<'_> {
         let own_entry = &self.sensed[i];
         let sweep_dt = if self.at.last { 0.0 } else { self.at.dt };
         let mut pairs = PairScan::new(i, own, own_entry.velocity(), sweep_dt, self.prior_min);
+        if self.prior_min < f64::INFINITY && sweep_dt > 0.0 {
+            // No sensed pair is close (below) unless it is within this bound, so most
+            // pairs need one comparison for it.
+            let within = self.widest.max(self.prior_min) + (own.speed + self.fastest) * sweep_dt;
+            pairs.close_bound_sq = within * within;
+        }
         // The pair observations (true states); then what the vehicle senses.
         if self.shared {
             // One list for everyone: the entries below and above the own one.
@@ -428,6 +439,12 @@ struct PairScan {
     speed: f64,
     sweep_dt: f64,
     prior_min: f64,
+    /// A bound on the squared distance of the close pairs: `max(widest, prior_min) +
+    /// (speed + fastest) Δt`, squared, which is at least every pair's `within` squared
+    /// (IEEE arithmetic is monotonic, and each pair's d_sep and speed are at most the
+    /// widest and the fastest); ∞ at the first instant, where `within` grows with the
+    /// nearest distance so far.
+    close_bound_sq: f64,
     step: VehicleStep,
 }
 
@@ -442,6 +459,7 @@ impl PairScan {
             speed: own.speed,
             sweep_dt,
             prior_min,
+            close_bound_sq: f64::INFINITY,
             step: VehicleStep {
                 command: Command::default(),
                 nearest: f64::INFINITY,
@@ -530,6 +548,7 @@ impl PairScan {
         let mut nearest_index = self.step.nearest_index;
         let (i, speed, sweep_dt, prior_min) =
             (self.i as u32, self.speed, self.sweep_dt, self.prior_min);
+        let close_bound_sq = self.close_bound_sq;
         for (j, n) in ids.zip(list) {
             let r = n.position() - position;
             let d_sep = n.d_sep();
@@ -543,7 +562,7 @@ impl PairScan {
                 self.step.collisions_above += 1;
                 pairs.push((i, j));
             }
-            if sweep_dt > 0.0 {
+            if sweep_dt > 0.0 && d_sq < close_bound_sq {
                 // Inside the step the pair can matter only if it can get below d_sep or
                 // below the closest approach (which is at most this vehicle's nearest
                 // distance now). A pair already inside can only matter for the minimum,
@@ -633,6 +652,7 @@ impl World {
             workers: Mutex::new(Vec::new()),
             sensed: Vec::new(),
             pair_d_sep,
+            widest_pair: 2.0 * vehicles.iter().map(|v| v.radius).fold(0.0, f64::max),
             segments: Vec::new(),
             close: Vec::new(),
             approaches: Vec::new(),
@@ -840,6 +860,8 @@ impl World {
                 .metrics
                 .min_separation()
                 .map_or(f64::INFINITY, |m| m.distance),
+            fastest: self.order.fastest,
+            widest: self.widest_pair,
             sensor: self.sensor.as_deref().map(|s| {
                 let snapshot = s.snapshot(self.step_index, &self.states);
                 let current = std::ptr::eq(snapshot, self.states.as_slice());
