@@ -1155,7 +1155,7 @@ mod tests {
             match k % 6 {
                 // Perpendicular: r·v = 0.
                 1 => v = Vec2::new(-r.y, r.x) * 0.3,
-                // Straight at each other, or a miss of exactly d_sep along an axis.
+                // Straight apart, or a miss of exactly d_sep along an axis.
                 2 => v = r * -0.5,
                 3 => {
                     r = Vec2::new(-5.0, d_sep);
@@ -1164,7 +1164,11 @@ mod tests {
                 4 => v = Vec2::ZERO,
                 // Relative speed around the floor.
                 5 => v = v * 1e-13,
-                _ => {}
+                // Closing at a random angle off r: miss distances around d_sep.
+                _ => {
+                    let off = rng.range(-0.6, 0.6);
+                    v = (r + Vec2::new(-r.y, r.x) * off) * rng.range(0.01, 0.3);
+                }
             }
             if r.length_squared() < d_sep * d_sep {
                 continue;
