@@ -11,7 +11,7 @@ use rayon::prelude::*;
 
 use std::sync::Mutex;
 
-use crate::desired::DesiredController;
+use crate::desired::{Desired, DesiredController};
 use crate::error::SimError;
 use crate::grid::Grid;
 use crate::integrate::{advance, closest_approach_within_step};
@@ -176,6 +176,8 @@ pub struct World {
     pair_d_sep: Option<f64>,
     /// Twice the largest radius: no pair's separation is larger.
     widest_pair: f64,
+    /// Some vehicle's desired controller keeps mission progress ([`keeps_progress`]).
+    advances: bool,
     /// Colliding-pair runs of this step: (first vehicle, worker, start, end).
     segments: Vec<(usize, usize, usize, usize)>,
     /// Pairs that may come closer inside the coming step than at its ends (gathered from
@@ -653,6 +655,7 @@ impl World {
             sensed: Vec::new(),
             pair_d_sep,
             widest_pair: 2.0 * vehicles.iter().map(|v| v.radius).fold(0.0, f64::max),
+            advances: vehicles.iter().any(|v| keeps_progress(&v.desired)),
             segments: Vec::new(),
             close: Vec::new(),
             approaches: Vec::new(),
@@ -1100,6 +1103,10 @@ impl World {
         });
         self.step_index += 1;
         let t = self.time();
+        if !self.advances {
+            // No controller keeps progress: no pass over the vehicles.
+            return;
+        }
         // Each vehicle's mission progress is its own: order does not matter.
         let states = &self.states;
         for_each_chunk(&mut self.vehicles, |first, vehicles| {
@@ -1125,6 +1132,16 @@ impl World {
         }
         self.metrics.finish(&self.vehicles, &self.states);
         Ok(())
+    }
+}
+
+/// Whether `desired` updates mission progress in [`DesiredController::advance`]: path
+/// following and a constant turn rate keep none (the trait's default `advance`); waypoints
+/// and custom controllers may.
+fn keeps_progress(desired: &Desired) -> bool {
+    match desired {
+        Desired::Path(_) | Desired::Constant(_) => false,
+        Desired::Waypoints(_) | Desired::Custom(_) => true,
     }
 }
 
