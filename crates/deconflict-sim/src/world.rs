@@ -6,13 +6,12 @@
 //! parallel (rayon); each vehicle's result depends only on the snapshot, so the output is
 //! bit-identical whatever the number of threads.
 
-use deconflict::pair::Relative;
 use deconflict::{Heading, Params, Sensed, Sensing, Vec2, VehicleState};
 use rayon::prelude::*;
 
 use std::sync::Mutex;
 
-use crate::desired::DesiredController;
+use crate::desired::{Desired, DesiredController};
 use crate::error::SimError;
 use crate::grid::Grid;
 use crate::integrate::{advance, closest_approach_within_step};
@@ -178,6 +177,10 @@ pub struct World {
     sensed: Vec<Sensed>,
     /// The separation of every pair, when all radii are equal.
     pair_d_sep: Option<f64>,
+    /// Twice the largest radius: no pair's separation is larger.
+    widest_pair: f64,
+    /// Some vehicle's desired controller keeps mission progress ([`keeps_progress`]).
+    advances: bool,
     /// Colliding-pair runs of this step: (first vehicle, worker, start, end).
     segments: Vec<(usize, usize, usize, usize)>,
     /// The swept closest approach of each of the workers' close pairs, in worker order
@@ -297,6 +300,9 @@ struct StepContext<'a> {
     at: PairObservation,
     /// The closest approach of the run before this instant (∞ at first).
     prior_min: f64,
+    /// The largest speed and the largest pair separation of the world.
+    fastest: f64,
+    widest: f64,
     /// Imperfect sensing: the model's state, the measured snapshot and the grid over it.
     sensor: Option<(&'a SensorState, &'a [VehicleState], &'a Grid)>,
     /// The step index.
@@ -315,7 +321,7 @@ impl StepContext<'_> {
     ) -> Result<(), SimError> {
         let start = worker.pairs.len();
         for (k, slot) in steps.iter_mut().enumerate() {
-            *slot = self.decide_one(first + k, worker)?;
+            self.decide_one(first + k, worker, slot)?;
         }
         if worker.pairs.len() > start {
             worker.segments.push((first, start, worker.pairs.len()));
@@ -324,8 +330,8 @@ impl StepContext<'_> {
         Ok(())
     }
 
-    /// What vehicle `i` senses, wants and flies.
-    fn decide_one(&self, i: usize, w: &mut Worker) -> Result<VehicleStep, SimError> {
+    /// What vehicle `i` senses, wants and flies, written to `step`.
+    fn decide_one(&self, i: usize, w: &mut Worker, step: &mut VehicleStep) -> Result<(), SimError> {
         let states = self.states;
         let own = &states[i];
         let vehicle = &self.vehicles[i];
@@ -333,59 +339,53 @@ impl StepContext<'_> {
         let sweep_dt = if self.at.last { 0.0 } else { self.at.dt };
         let velocity = heading.direction() * own.speed;
         let mut pairs = PairScan::new(i, own, velocity, sweep_dt, self.prior_min);
+        if self.prior_min < f64::INFINITY && sweep_dt > 0.0 {
+            // No sensed pair is close (below) unless it is within this bound, so most
+            // pairs need one comparison for it.
+            let within = self.widest.max(self.prior_min) + (own.speed + self.fastest) * sweep_dt;
+            pairs.close_bound_sq = within * within;
+        }
         // The pair observations (true states); then what the vehicle senses.
         if self.shared {
-            for (j, n) in self.sensed.iter().enumerate() {
-                if j != i {
-                    pairs.observe(j as u32, n, &mut w.pairs, &mut w.close);
-                }
-            }
+            // One list for everyone: the entries below and above the own one.
+            let (below, rest) = self.sensed.split_at(i.min(self.sensed.len()));
+            let above = rest.get(1..).unwrap_or_default();
+            pairs.observe_all(0, below, 1 + i as u32, above, &mut w.pairs, &mut w.close);
         } else {
             let ids = &mut w.ids;
-            ids.clear();
-            match self.range {
-                None => ids.extend((0..states.len() as u32).filter(|&j| j as usize != i)),
-                Some(r) => {
-                    let r2 = r * r;
-                    for run in self.grid.candidate_runs(own.position) {
-                        // Branch-free filter: whether a candidate is in range is a coin flip
-                        // to the branch predictor.
-                        let from = ids.len();
-                        let need = from + run.len();
-                        if ids.capacity() < need {
-                            // Headroom, up to everyone: candidates outnumber neighbours,
-                            // and grow as traffic converges.
-                            ids.reserve((2 * need).min(states.len()).max(need) - from);
-                        }
-                        let mut kept = from;
-                        ids.extend_from_slice(run);
-                        for m in from..ids.len() {
-                            let j = ids[m];
-                            let d = states[j as usize].position - own.position;
-                            ids[kept] = j;
-                            kept += usize::from((d.length_squared() < r2) & (j as usize != i));
-                        }
-                        ids.truncate(kept);
-                    }
-                    // Index order, as in all-to-all mode: identical inputs give identical bits.
-                    ids.sort_unstable();
+            let own_at = match self.range {
+                None => {
+                    ids.clear();
+                    ids.extend(0..states.len() as u32);
+                    Some(i)
+                }
+                Some(r) => self.grid.neighbours_of(i, states, r * r, ids),
+            };
+            // The neighbours below and above the own index.
+            let (below, above) = match own_at {
+                Some(k) => (&ids[..k], &ids[k + 1..]),
+                None => ids.split_at(ids.partition_point(|&j| (j as usize) < i)),
+            };
+            // The neighbour list with each pair's d_sep, then this instant's pair
+            // observations on it.
+            // Each entry is built from the state and its heading vector (`sense_all`), the
+            // same bits as `Sensed::new(state, d_sep)`.
+            w.sensed.clear();
+            let (headings, vehicles) = (self.headings, self.vehicles);
+            for part in [below, above] {
+                match self.pair_d_sep {
+                    Some(d_sep) => w.sensed.extend(part.iter().map(|&j| {
+                        let j = j as usize;
+                        Sensed::with_heading(&states[j], headings[j], d_sep)
+                    })),
+                    None => w.sensed.extend(part.iter().map(|&j| {
+                        let j = j as usize;
+                        let d_sep = vehicle.radius + vehicles[j].radius;
+                        Sensed::with_heading(&states[j], headings[j], d_sep)
+                    })),
                 }
             }
-            // The neighbour list and this instant's pair observations, in one pass.
-            w.sensed.clear();
-            for &j in ids.iter() {
-                let j_ = j as usize;
-                let n = Sensed::with_heading(
-                    &states[j_],
-                    self.headings[j_],
-                    match self.pair_d_sep {
-                        Some(d) => d,
-                        None => vehicle.radius + self.vehicles[j_].radius,
-                    },
-                );
-                pairs.observe(j, &n, &mut w.pairs, &mut w.close);
-                w.sensed.push(n);
-            }
+            pairs.observe_list(below, above, &w.sensed, &mut w.pairs, &mut w.close);
         }
         let estimate;
         let own_entry;
@@ -419,7 +419,7 @@ impl StepContext<'_> {
                 (own, Sensing::list(&w.sensed).with_own(&own_entry))
             }
         };
-        let mut step = pairs.finish();
+        *step = pairs.finish();
         let t = self.at.t;
         let u_desired = vehicle.desired.desired(own, t);
         if !u_desired.is_finite() {
@@ -440,7 +440,7 @@ impl StepContext<'_> {
         if !vehicle.cooperative {
             step.command.fly_desired(self.params.u_max, u_desired);
         }
-        Ok(step)
+        Ok(())
     }
 }
 
@@ -456,6 +456,12 @@ struct PairScan {
     speed: f64,
     sweep_dt: f64,
     prior_min: f64,
+    /// A bound on the squared distance of the close pairs: `max(widest, prior_min) +
+    /// (speed + fastest) Δt`, squared, which is at least every pair's `within` squared
+    /// (IEEE arithmetic is monotonic, and each pair's d_sep and speed are at most the
+    /// widest and the fastest); ∞ at the first instant, where `within` grows with the
+    /// nearest distance so far.
+    close_bound_sq: f64,
     step: VehicleStep,
 }
 
@@ -470,6 +476,7 @@ impl PairScan {
             speed: own.speed,
             sweep_dt,
             prior_min,
+            close_bound_sq: f64::INFINITY,
             step: VehicleStep {
                 command: Command::default(),
                 nearest: f64::INFINITY,
@@ -486,60 +493,141 @@ impl PairScan {
         self.step
     }
 
+    /// Observes the neighbours `below` (indices `first_below..`, all below the own index)
+    /// and then `above` (indices `first_above..`, all above it), in index order.
     #[inline]
-    fn observe(
+    fn observe_all(
         &mut self,
-        j: u32,
-        n: &Sensed,
+        first_below: u32,
+        below: &[Sensed],
+        first_above: u32,
+        above: &[Sensed],
         pairs: &mut Vec<(u32, u32)>,
         close: &mut Vec<ClosePair>,
     ) {
-        let step = &mut self.step;
-        step.sensed += 1;
-        let r = n.position() - self.position;
-        let d_sep = n.d_sep();
-        let d_sq = r.length_squared();
-        if d_sq < self.nearest_sq {
-            self.nearest_sq = d_sq;
-            step.nearest_index = j;
-        }
-        let inside = d_sq < d_sep * d_sep;
-        if inside && j as usize > self.i {
-            step.collisions_above += 1;
-            pairs.push((self.i as u32, j));
-        }
-        if j as usize > self.i && self.sweep_dt > 0.0 {
-            // Inside the step the pair can matter only if it can get below d_sep or below
-            // the closest approach (which is at most this vehicle's nearest distance now).
-            // A pair already inside can only matter for the minimum, which is at most the
-            // closest approach before this instant (or, at the first instant, this vehicle's
-            // nearest distance so far).
-            let reach = (self.speed + n.speed()) * self.sweep_dt;
-            let closest = if self.prior_min < f64::INFINITY {
-                self.prior_min
-            } else {
-                self.nearest_sq.sqrt()
-            };
-            let within = if inside { closest } else { d_sep.max(closest) } + reach;
-            if d_sq < within * within {
-                close.push(ClosePair {
-                    i: self.i as u32,
-                    j,
-                });
+        self.step.sensed += (below.len() + above.len()) as u32;
+        self.observe_below(first_below.., below);
+        self.observe_above(first_above.., above, pairs, close);
+    }
+
+    /// Observes the neighbours `ids_below` and `ids_above` (increasing, below and above the
+    /// own index) with their entries `list` (in the same order).
+    #[inline]
+    fn observe_list(
+        &mut self,
+        ids_below: &[u32],
+        ids_above: &[u32],
+        list: &[Sensed],
+        pairs: &mut Vec<(u32, u32)>,
+        close: &mut Vec<ClosePair>,
+    ) {
+        let (below, above) = list.split_at(ids_below.len().min(list.len()));
+        self.step.sensed += (below.len() + above.len()) as u32;
+        self.observe_below(ids_below.iter().copied(), below);
+        self.observe_above(ids_above.iter().copied(), above, pairs, close);
+    }
+
+    /// Neighbours j < i (indices `ids`, entries `list`): the nearest and the conflict (the
+    /// pair's collision and close-pair entries are vehicle j's to record). Out of line, so
+    /// that the running values stay in registers.
+    #[inline(never)]
+    fn observe_below(&mut self, ids: impl Iterator<Item = u32>, list: &[Sensed]) {
+        let (position, mut nearest_sq) = (self.position, self.nearest_sq);
+        let mut nearest_index = self.step.nearest_index;
+        for (j, n) in ids.zip(list) {
+            let r = n.position() - position;
+            let d_sep = n.d_sep();
+            let d_sq = r.length_squared();
+            if d_sq < nearest_sq {
+                nearest_sq = d_sq;
+                nearest_index = j;
+            }
+            let inside = d_sq < d_sep * d_sep;
+            if !inside && !self.step.conflicted {
+                self.step.conflicted = self.conflict(r, n, d_sep);
             }
         }
-        if !inside && !step.conflicted {
-            let v = self.velocity - n.velocity();
-            let floor = RELATIVE_SPEED_FLOOR
-                * RELATIVE_SPEED_FLOOR
-                * (self.speed_sq + n.velocity().length_squared());
-            let pair = Relative {
-                position: r,
-                velocity: v,
-            };
-            step.conflicted = v.length_squared() > floor && pair.is_conflict(d_sep);
-        }
+        self.nearest_sq = nearest_sq;
+        self.step.nearest_index = nearest_index;
     }
+
+    /// Neighbours j > i (indices `ids`, entries `list`): the nearest, the collision, the
+    /// close pair and the conflict.
+    #[inline(never)]
+    fn observe_above(
+        &mut self,
+        ids: impl Iterator<Item = u32>,
+        list: &[Sensed],
+        pairs: &mut Vec<(u32, u32)>,
+        close: &mut Vec<ClosePair>,
+    ) {
+        let (position, mut nearest_sq) = (self.position, self.nearest_sq);
+        let mut nearest_index = self.step.nearest_index;
+        let (i, speed, sweep_dt, prior_min) =
+            (self.i as u32, self.speed, self.sweep_dt, self.prior_min);
+        let close_bound_sq = self.close_bound_sq;
+        for (j, n) in ids.zip(list) {
+            let r = n.position() - position;
+            let d_sep = n.d_sep();
+            let d_sq = r.length_squared();
+            if d_sq < nearest_sq {
+                nearest_sq = d_sq;
+                nearest_index = j;
+            }
+            let inside = d_sq < d_sep * d_sep;
+            if inside {
+                self.step.collisions_above += 1;
+                pairs.push((i, j));
+            }
+            if sweep_dt > 0.0 && d_sq < close_bound_sq {
+                // Inside the step the pair can matter only if it can get below d_sep or
+                // below the closest approach (which is at most this vehicle's nearest
+                // distance now). A pair already inside can only matter for the minimum,
+                // which is at most the closest approach before this instant (or, at the
+                // first instant, this vehicle's nearest distance so far).
+                let reach = (speed + n.speed()) * sweep_dt;
+                let closest = if prior_min < f64::INFINITY {
+                    prior_min
+                } else {
+                    nearest_sq.sqrt()
+                };
+                let within = if inside { closest } else { d_sep.max(closest) } + reach;
+                if d_sq < within * within {
+                    close.push(ClosePair { i, j });
+                }
+            }
+            if !inside && !self.step.conflicted {
+                self.step.conflicted = self.conflict(r, n, d_sep);
+            }
+        }
+        self.nearest_sq = nearest_sq;
+        self.step.nearest_index = nearest_index;
+    }
+
+    /// Definition 2 for a pair outside its separation, at relative position `r`.
+    #[inline(always)]
+    fn conflict(&self, r: Vec2, n: &Sensed, d_sep: f64) -> bool {
+        let velocity = n.velocity();
+        let floor = RELATIVE_SPEED_FLOOR
+            * RELATIVE_SPEED_FLOOR
+            * (self.speed_sq + velocity.length_squared());
+        conflict_outside(r, self.velocity - velocity, d_sep, floor)
+    }
+}
+
+/// `|v|² > floor && Relative { position: r, velocity: v }.is_conflict(d_sep)` for a pair
+/// outside its separation (‖r‖² ≥ d_sep², which the caller has tested): the same tests,
+/// cheapest first (about half the pairs are not closing), without the collision test
+/// again. Pure comparisons, so the order does not change the answer
+/// (`conflict_outside_is_relative_is_conflict` holds the two to each other).
+#[inline(always)]
+fn conflict_outside(r: Vec2, v: Vec2, d_sep: f64, floor: f64) -> bool {
+    if r.dot(v) <= 0.0 {
+        return false;
+    }
+    let speed_sq = v.length_squared();
+    let miss = r.cross(v);
+    speed_sq > floor && miss * miss < d_sep * d_sep * speed_sq
 }
 
 impl World {
@@ -577,6 +665,8 @@ impl World {
             headings: Vec::new(),
             sensed: Vec::new(),
             pair_d_sep,
+            widest_pair: 2.0 * vehicles.iter().map(|v| v.radius).fold(0.0, f64::max),
+            advances: vehicles.iter().any(|v| keeps_progress(&v.desired)),
             segments: Vec::new(),
             approaches: Vec::new(),
             dips: Vec::new(),
@@ -804,6 +894,8 @@ impl World {
                 .metrics
                 .min_separation()
                 .map_or(f64::INFINITY, |m| m.distance),
+            fastest: self.order.fastest,
+            widest: self.widest_pair,
             sensor: self.sensor.as_deref().map(|s| {
                 let snapshot = s.snapshot(self.step_index, &self.states);
                 let current = std::ptr::eq(snapshot, self.states.as_slice());
@@ -1067,6 +1159,10 @@ impl World {
         });
         self.step_index += 1;
         let t = self.time();
+        if !self.advances {
+            // No controller keeps progress: no pass over the vehicles.
+            return;
+        }
         // Each vehicle's mission progress is its own: order does not matter.
         let states = &self.states;
         for_each_chunk(&mut self.vehicles, |first, vehicles| {
@@ -1095,8 +1191,79 @@ impl World {
     }
 }
 
+/// Whether `desired` updates mission progress in [`DesiredController::advance`]: path
+/// following and a constant turn rate keep none (the trait's default `advance`); waypoints
+/// and custom controllers may.
+fn keeps_progress(desired: &Desired) -> bool {
+    match desired {
+        Desired::Path(_) | Desired::Constant(_) => false,
+        Desired::Waypoints(_) | Desired::Custom(_) => true,
+    }
+}
+
 /// The pool's lock; a panic elsewhere while it was held leaves only whole workers behind.
 fn lock(pool: &Mutex<Vec<Worker>>) -> std::sync::MutexGuard<'_, Vec<Worker>> {
     pool.lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+    use deconflict::pair::Relative;
+
+    /// The pair observation's conflict test is Definition 2 as the core writes it
+    /// (`Relative::is_conflict` behind the relative-speed floor), on pairs outside their
+    /// separation: random pairs, and pairs on the edges of every test (not closing, a zero
+    /// relative velocity, a miss distance of exactly d_sep, below and at the floor).
+    #[test]
+    fn conflict_outside_is_relative_is_conflict() {
+        let mut rng = SplitMix64::new(16);
+        let (mut conflicts, mut cases) = (0, 0);
+        for k in 0..200_000 {
+            let d_sep = rng.range(0.1, 3.0);
+            let mut r = Vec2::new(rng.range(-10.0, 10.0), rng.range(-10.0, 10.0));
+            let mut v = Vec2::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
+            match k % 6 {
+                // Perpendicular: r·v = 0.
+                1 => v = Vec2::new(-r.y, r.x) * 0.3,
+                // Straight apart, or a miss of exactly d_sep along an axis.
+                2 => v = r * -0.5,
+                3 => {
+                    r = Vec2::new(-5.0, d_sep);
+                    v = Vec2::new(1.0, 0.0);
+                }
+                4 => v = Vec2::ZERO,
+                // Relative speed around the floor.
+                5 => v = v * 1e-13,
+                // Closing at a random angle off r: miss distances around d_sep.
+                _ => {
+                    let off = rng.range(-0.6, 0.6);
+                    v = (r + Vec2::new(-r.y, r.x) * off) * rng.range(0.01, 0.3);
+                }
+            }
+            if r.length_squared() < d_sep * d_sep {
+                continue;
+            }
+            let floor = RELATIVE_SPEED_FLOOR * RELATIVE_SPEED_FLOOR * rng.range(0.0, 8.0);
+            let pair = Relative {
+                position: r,
+                velocity: v,
+            };
+            let core = v.length_squared() > floor && pair.is_conflict(d_sep);
+            assert_eq!(
+                conflict_outside(r, v, d_sep, floor),
+                core,
+                "{r:?} {v:?} {d_sep}"
+            );
+            conflicts += usize::from(core);
+            cases += 1;
+        }
+        // Both answers occur often.
+        assert!(
+            conflicts > cases / 20 && conflicts < cases / 2,
+            "{conflicts} of {cases}"
+        );
+    }
 }
