@@ -37,8 +37,16 @@ proptest! {
             .map(|&(r, b, h, v)| Sensed::new(&VehicleState::at(r * b.cos(), r * b.sin()).with_heading(h).with_speed(v), 2.0))
             .collect();
         let mut controller = Controller::new(Params::default()).unwrap();
-        let fast = controller.decide(&own, 0.2, &sensed).unwrap().gammas;
+        let decision = controller.decide(&own, 0.2, &sensed).unwrap();
+        let fast = decision.gammas;
         let reference = gammas(&own, &sensed);
+        // The scalar cone pass gives the same decision, bit for bit (Debug tells -0.0 from
+        // 0.0), whichever kernel `Controller::new` chose on this CPU.
+        let mut scalar = Controller::new(Params::default()).unwrap().with_scalar_cone_pass();
+        prop_assert_eq!(scalar.cone_pass(), "scalar");
+        let scalar_decision = scalar.decide(&own, 0.2, &sensed).unwrap();
+        prop_assert_eq!(format!("{scalar_decision:?}"), format!("{decision:?}"));
+        prop_assert_eq!(format!("{:?}", scalar.united()), format!("{:?}", controller.united()));
         prop_assert_eq!(fast.situation, reference.situation, "{:?} vs {:?}", fast, reference);
         prop_assert!((fast.gamma_plus - reference.gamma_plus).abs() <= 1e-9, "{:?} vs {:?}", fast, reference);
         prop_assert!((fast.gamma_minus - reference.gamma_minus).abs() <= 1e-9, "{:?} vs {:?}", fast, reference);
