@@ -5,8 +5,9 @@
 //! multiplication, division and square root are correctly rounded in either form, and no
 //! fused multiply-add is used (LLVM never contracts `a * b + c` without fast-math flags, and
 //! this module asks only for `avx2`, not `fma`), so every arc, pseudo-angle and running
-//! extreme has the same bits as on the scalar path. The unit tests hold the two to that on
-//! the scalar pass's own proptest inputs.
+//! extreme has the same bits as on the scalar path. The proptest
+//! `every_cone_pass_kernel_gives_the_same_bits` (in `pseudo_angle.rs`) holds the two to that,
+//! and `hot_path_agrees_with_the_radian_reference` holds whole decisions to it.
 //!
 //! Only the common case runs in lanes: four neighbours, all plausible, every one that may
 //! have a cone in the equal-speed case (see `equal_speed_case`). A chunk with anything else
