@@ -677,15 +677,7 @@ impl Campaign {
         }
         let spec = file.sensing.unwrap_or_default();
         let sensing = spec.resolve(SensorModel::PERFECT)?;
-        let sensing_range = match (file.sensing_range.map(|v| v.0), spec.checked_range()?) {
-            (Some(a), Some(b)) => {
-                return Err(SimError::invalid(
-                    "sensing.range",
-                    format!("{b} given besides sensing_range = {a}: give the range once"),
-                ))
-            }
-            (a, b) => a.or(b),
-        };
+        let sensing_range = spec.range_beside(file.sensing_range.map(|v| v.0))?;
         let mut families: Vec<Family> = Vec::new();
         for (k, f) in file.family.iter().enumerate() {
             let family = resolve_family(f, file.seeds.0 as u64, params.d_sep, sensing)

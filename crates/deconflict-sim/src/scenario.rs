@@ -639,15 +639,7 @@ impl Scenario {
         };
         let spec = file.sensing.unwrap_or_default();
         let sensing = spec.resolve(SensorModel::PERFECT)?;
-        let sensing_range = match (file.sensing_range.map(|v| v.0), spec.checked_range()?) {
-            (Some(a), Some(b)) => {
-                return Err(SimError::invalid(
-                    "sensing.range",
-                    format!("{b} given besides sensing_range = {a}: give the range once"),
-                ))
-            }
-            (a, b) => a.or(b),
-        };
+        let sensing_range = spec.range_beside(file.sensing_range.map(|v| v.0))?;
         let settings = Settings {
             params,
             dt: file.dt.map_or(0.01, |v| v.0),

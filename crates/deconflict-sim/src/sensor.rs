@@ -316,6 +316,19 @@ impl SensingSpec {
             r => Ok(r),
         }
     }
+
+    /// The sensing range of a file that may give it as the top-level `sensing_range` or as
+    /// this table's `range`, but not both: the one given (checked), or the error naming
+    /// `sensing.range`.
+    pub fn range_beside(&self, sensing_range: Option<f64>) -> Result<Option<f64>, SimError> {
+        match (sensing_range, self.checked_range()?) {
+            (Some(a), Some(b)) => Err(SimError::invalid(
+                "sensing.range",
+                format!("{b} given besides sensing_range = {a}: give the range once"),
+            )),
+            (a, b) => Ok(a.or(b)),
+        }
+    }
 }
 
 /// The `[sensing]` table that resolves to `model` (empty when perfect), as a scenario or
@@ -567,5 +580,35 @@ pub(crate) fn perceive(
         {
             out.push(Sensed::new(&s, d_sep(j)));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The range of a scenario or campaign file: either spelling alone, neither, or an error
+    /// naming `sensing.range` for both or for a bad table value.
+    #[test]
+    fn the_sensing_range_is_given_once() {
+        let table = |range| SensingSpec {
+            range,
+            ..SensingSpec::default()
+        };
+        assert_eq!(table(None).range_beside(None).ok(), Some(None));
+        assert_eq!(table(None).range_beside(Some(8.0)).ok(), Some(Some(8.0)));
+        assert_eq!(table(Some(6.0)).range_beside(None).ok(), Some(Some(6.0)));
+        let field = |e: SimError| match e {
+            SimError::Invalid { field, message } => format!("{field}: {message}"),
+            other => format!("{other}"),
+        };
+        assert_eq!(
+            table(Some(6.0)).range_beside(Some(8.0)).map_err(field),
+            Err("sensing.range: 6 given besides sensing_range = 8: give the range once".into())
+        );
+        assert_eq!(
+            table(Some(-1.0)).range_beside(Some(8.0)).map_err(field),
+            Err("sensing.range: -1 must be a finite number > 0".into())
+        );
     }
 }
