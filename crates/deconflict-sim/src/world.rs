@@ -506,8 +506,8 @@ impl PairScan {
         close: &mut Vec<ClosePair>,
     ) {
         self.step.sensed += (below.len() + above.len()) as u32;
-        self.observe_below(first_below.., below);
-        self.observe_above(first_above.., above, pairs, close);
+        self.observe_side::<false>(first_below.., below, pairs, close);
+        self.observe_side::<true>(first_above.., above, pairs, close);
     }
 
     /// Observes the neighbours `ids_below` and `ids_above` (increasing, below and above the
@@ -523,38 +523,16 @@ impl PairScan {
     ) {
         let (below, above) = list.split_at(ids_below.len().min(list.len()));
         self.step.sensed += (below.len() + above.len()) as u32;
-        self.observe_below(ids_below.iter().copied(), below);
-        self.observe_above(ids_above.iter().copied(), above, pairs, close);
+        self.observe_side::<false>(ids_below.iter().copied(), below, pairs, close);
+        self.observe_side::<true>(ids_above.iter().copied(), above, pairs, close);
     }
 
-    /// Neighbours j < i (indices `ids`, entries `list`): the nearest and the conflict (the
-    /// pair's collision and close-pair entries are vehicle j's to record). Out of line, so
-    /// that the running values stay in registers.
+    /// The neighbours on one side of the own index (indices `ids`, entries `list`): the
+    /// nearest and the conflict; above it (`ABOVE`, j > i) also the collision and the close
+    /// pair, which for j < i are vehicle j's to record. One copy per side, out of line, so
+    /// that neither tests the side per pair and the running values stay in registers.
     #[inline(never)]
-    fn observe_below(&mut self, ids: impl Iterator<Item = u32>, list: &[Sensed]) {
-        let (position, mut nearest_sq) = (self.position, self.nearest_sq);
-        let mut nearest_index = self.step.nearest_index;
-        for (j, n) in ids.zip(list) {
-            let r = n.position() - position;
-            let d_sep = n.d_sep();
-            let d_sq = r.length_squared();
-            if d_sq < nearest_sq {
-                nearest_sq = d_sq;
-                nearest_index = j;
-            }
-            let inside = d_sq < d_sep * d_sep;
-            if !inside && !self.step.conflicted {
-                self.step.conflicted = self.conflict(r, n, d_sep);
-            }
-        }
-        self.nearest_sq = nearest_sq;
-        self.step.nearest_index = nearest_index;
-    }
-
-    /// Neighbours j > i (indices `ids`, entries `list`): the nearest, the collision, the
-    /// close pair and the conflict.
-    #[inline(never)]
-    fn observe_above(
+    fn observe_side<const ABOVE: bool>(
         &mut self,
         ids: impl Iterator<Item = u32>,
         list: &[Sensed],
@@ -575,11 +553,11 @@ impl PairScan {
                 nearest_index = j;
             }
             let inside = d_sq < d_sep * d_sep;
-            if inside {
+            if ABOVE && inside {
                 self.step.collisions_above += 1;
                 pairs.push((i, j));
             }
-            if sweep_dt > 0.0 && d_sq < close_bound_sq {
+            if ABOVE && sweep_dt > 0.0 && d_sq < close_bound_sq {
                 // Inside the step the pair can matter only if it can get below d_sep or
                 // below the closest approach (which is at most this vehicle's nearest
                 // distance now). A pair already inside can only matter for the minimum,
