@@ -376,20 +376,22 @@ pub(crate) enum Kernel {
 impl Kernel {
     /// The widest kernel this CPU runs (detected at run time).
     pub(crate) fn best() -> Self {
-        Kernel::available()[0]
+        #[cfg(target_arch = "x86_64")]
+        if avx2::available() {
+            return Kernel::Avx2;
+        }
+        Kernel::Scalar
     }
 
-    /// Every kernel this CPU runs, widest first.
+    /// Every kernel this CPU runs, widest first (the tests compare them all).
+    #[cfg(test)]
     pub(crate) fn available() -> Vec<Kernel> {
-        let mut kernels = Vec::new();
-        #[cfg(target_arch = "x86_64")]
-        {
-            if avx2::available() {
-                kernels.push(Kernel::Avx2);
-            }
+        let best = Kernel::best();
+        if best == Kernel::Scalar {
+            vec![Kernel::Scalar]
+        } else {
+            vec![best, Kernel::Scalar]
         }
-        kernels.push(Kernel::Scalar);
-        kernels
     }
 
     /// Its name: `"avx2"` or `"scalar"`.
