@@ -12,7 +12,7 @@ use crate::law::{control_function, Piece};
 use crate::live::{cone as live_cone, exits_left, pair_sense_left, widened, Exit, Live};
 use crate::params::Params;
 use crate::pseudo_angle::{
-    cone_pass, pseudo_angle_gammas, tagged, unite, Cones, Kernel, PseudoArc,
+    cone_pass, pseudo_angle_gammas, tagged, unite, Cones, Kernel, PseudoArc, Run,
 };
 use crate::sensing::{Sensed, Sensing};
 use crate::state::VehicleState;
@@ -175,14 +175,17 @@ impl Controller {
         if sensed.is_empty() {
             return Ok(0);
         }
-        cone_pass(
-            self.kernel,
-            &mut self.cones,
-            &mut self.candidates,
+        let run = Run {
             own,
             own_dir,
             sensed,
             first_index,
+        };
+        cone_pass(
+            self.kernel,
+            &mut self.cones,
+            &mut self.candidates,
+            run,
             &mut |k| check_sensed(&sensed[k]).map_err(|e| e.for_neighbour(first_index + k)),
         )
     }

@@ -363,6 +363,16 @@ pub(crate) fn push_cone(
     push_reference_cone(own, other, index, arcs)
 }
 
+/// One run of sensed vehicles as every cone-pass kernel reads it: the own state and unit
+/// heading vector, the vehicles, and the index of `sensed[0]` in the caller's list.
+#[derive(Clone, Copy)]
+pub(crate) struct Run<'a> {
+    pub own: &'a VehicleState,
+    pub own_dir: Vec2,
+    pub sensed: &'a [Sensed],
+    pub first_index: usize,
+}
+
 /// Which implementation of the cone pass a controller runs. All give the same arcs,
 /// extremes, separation count and errors, bit for bit (see `avx2`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -406,23 +416,17 @@ impl Kernel {
 /// The cone pass of one run of sensed vehicles by `kernel` (each vector kernel checks the
 /// CPU again and falls back to the scalar pass): see [`cone_pass_scalar`].
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn cone_pass<E>(
     kernel: Kernel,
     cones: &mut Cones,
     candidates: &mut Vec<usize>,
-    own: &VehicleState,
-    own_dir: Vec2,
-    sensed: &[Sensed],
-    first_index: usize,
+    run: Run<'_>,
     check: &mut dyn FnMut(usize) -> Result<(), E>,
 ) -> Result<usize, E> {
     match kernel {
         #[cfg(target_arch = "x86_64")]
-        Kernel::Avx2 => {
-            avx2::cone_pass(cones, candidates, own, own_dir, sensed, first_index, check)
-        }
-        _ => cone_pass_scalar(cones, candidates, own, own_dir, sensed, first_index, check),
+        Kernel::Avx2 => avx2::cone_pass(cones, candidates, run, check),
+        _ => cone_pass_scalar(cones, candidates, run, check),
     }
 }
 
@@ -435,12 +439,15 @@ pub(crate) fn cone_pass<E>(
 pub(crate) fn cone_pass_scalar<E>(
     cones: &mut Cones,
     candidates: &mut Vec<usize>,
-    own: &VehicleState,
-    own_dir: Vec2,
-    sensed: &[Sensed],
-    first_index: usize,
+    run: Run<'_>,
     check: &mut dyn FnMut(usize) -> Result<(), E>,
 ) -> Result<usize, E> {
+    let Run {
+        own,
+        own_dir,
+        sensed,
+        first_index,
+    } = run;
     if candidates.len() < sensed.len() {
         candidates.resize(sensed.len(), 0);
     }
@@ -1216,10 +1223,11 @@ mod tests {
                 let mut candidates = Vec::new();
                 cones.reserve(4 * (earlier.len() + others.len()));
                 let mut check = |k: usize| Err(k);
-                let first = cone_pass(kernel, &mut cones, &mut candidates, &own, own_dir,
-                    &earlier, 0, &mut check);
-                let second = cone_pass(kernel, &mut cones, &mut candidates, &own, own_dir,
-                    &others, earlier.len(), &mut check);
+                let run = |sensed, first_index| Run { own: &own, own_dir, sensed, first_index };
+                let first = cone_pass(kernel, &mut cones, &mut candidates, run(&earlier, 0),
+                    &mut check);
+                let second = cone_pass(kernel, &mut cones, &mut candidates,
+                    run(&others, earlier.len()), &mut check);
                 let arcs = cones
                     .arcs()
                     .iter()

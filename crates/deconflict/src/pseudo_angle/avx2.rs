@@ -33,10 +33,10 @@ use core::arch::x86_64::{
     _CMP_LT_OQ,
 };
 
-use super::{cone_pass_scalar, Cones, Extreme, PseudoArc, Running};
+use super::{cone_pass_scalar, Cones, Extreme, PseudoArc, Run, Running};
 use crate::geometry::Vec2;
 use crate::sensing::Sensed;
-use crate::state::{VehicleState, MAX_MAGNITUDE};
+use crate::state::MAX_MAGNITUDE;
 use crate::union::MERGE_TOLERANCE;
 
 /// Lanes per chunk.
@@ -54,20 +54,17 @@ pub(crate) fn available() -> bool {
 pub(crate) fn cone_pass<E>(
     cones: &mut Cones,
     candidates: &mut Vec<usize>,
-    own: &VehicleState,
-    own_dir: Vec2,
-    sensed: &[Sensed],
-    first_index: usize,
+    run: Run<'_>,
     check: &mut dyn FnMut(usize) -> Result<(), E>,
 ) -> Result<usize, E> {
     if !available() {
-        return cone_pass_scalar(cones, candidates, own, own_dir, sensed, first_index, check);
+        return cone_pass_scalar(cones, candidates, run, check);
     }
     // SAFETY: the CPU supports AVX2 (checked just above), the only requirement of a
     // `#[target_feature(enable = "avx2")]` function.
     #[allow(unsafe_code)]
     unsafe {
-        cone_pass_avx2(cones, candidates, own, own_dir, sensed, first_index, check)
+        cone_pass_avx2(cones, candidates, run, check)
     }
 }
 
@@ -158,12 +155,15 @@ fn pseudo_angles(x: __m256d, y: __m256d) -> __m256d {
 fn cone_pass_avx2<E>(
     cones: &mut Cones,
     candidates: &mut Vec<usize>,
-    own: &VehicleState,
-    own_dir: Vec2,
-    sensed: &[Sensed],
-    first_index: usize,
+    run: Run<'_>,
     check: &mut dyn FnMut(usize) -> Result<(), E>,
 ) -> Result<usize, E> {
+    let Run {
+        own,
+        own_dir,
+        sensed,
+        first_index,
+    } = run;
     let Some(last) = sensed.last() else {
         return Ok(0);
     };
@@ -239,15 +239,12 @@ fn cone_pass_avx2<E>(
             // Something only the scalar pass handles: the chunk goes there, in order.
             extremes.reduce_into(&mut acc);
             acc.store(cones);
-            inside += cone_pass_scalar(
-                cones,
-                candidates,
-                own,
-                own_dir,
-                &sensed[base..base + count],
-                first_index + base,
-                &mut |k| check(base + k),
-            )?;
+            let chunk_run = Run {
+                sensed: &sensed[base..base + count],
+                first_index: first_index + base,
+                ..run
+            };
+            inside += cone_pass_scalar(cones, candidates, chunk_run, &mut |k| check(base + k))?;
             cones.reserve(sensed.len() - base + LANES);
             acc = Running::of(cones);
             extremes = LaneExtremes::of(&acc);
