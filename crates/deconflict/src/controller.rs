@@ -57,6 +57,10 @@ impl Decision {
 #[derive(Clone, Debug)]
 pub struct Controller {
     params: Params,
+    /// `params.live.is_paper()`, decided once: the parameters never change after `new`.
+    paper: bool,
+    /// The largest list length the buffers have room for (see `reserve`).
+    reserved: Reserved,
     kernel: Kernel,
     own_heading: f64,
     cones: Cones,
@@ -81,6 +85,8 @@ impl Controller {
     pub fn new(params: Params) -> Result<Self, Error> {
         params.validate()?;
         Ok(Controller {
+            paper: params.live.is_paper(),
+            reserved: Reserved(0),
             params,
             kernel: Kernel::best(),
             own_heading: 0.0,
@@ -138,7 +144,7 @@ impl Controller {
     ) -> Result<Decision, Error> {
         let sensing = sensing.into();
         self.begin(own)?;
-        if !self.params.live.is_paper() {
+        if !self.paper {
             let mut violations = 0;
             for (index, s) in sensing.others() {
                 check_sensed(s).map_err(|e| e.for_neighbour(index))?;
@@ -193,12 +199,23 @@ impl Controller {
     /// Room for the most arcs k neighbours can give (4 each, see `Cone`), so that buffer
     /// sizes depend only on the largest k seen, not on the geometry of each call.
     fn reserve(&mut self, k: usize) {
+        if k > self.reserved.0 {
+            self.grow(k);
+        }
+    }
+
+    /// Room in every buffer of the hot path for the arcs of `k` sensed vehicles (at most
+    /// four each), so that buffer sizes depend on the largest k seen, not on each call.
+    #[cold]
+    #[inline(never)]
+    fn grow(&mut self, k: usize) {
         let arcs = 4 * k;
         self.cones.reserve(arcs);
         self.united.reserve(arcs.saturating_sub(self.united.len()));
         self.keys.reserve(arcs.saturating_sub(self.keys.len()));
         self.outside
             .reserve(arcs.saturating_sub(self.outside.len()));
+        self.reserved = Reserved(k);
     }
 
     fn begin(&mut self, own: &VehicleState) -> Result<(), Error> {
@@ -391,6 +408,18 @@ impl Controller {
         let (mut keys, mut arcs) = (Vec::new(), Vec::new());
         unite(self.cones.arcs(), &mut keys, &mut arcs);
         arcs.iter().map(|a| a.united()).collect()
+    }
+}
+
+/// How many sensed vehicles a controller's buffers have room for. A clone starts again from
+/// none: a cloned `Vec` keeps its length but not its capacity, so the clone's first call
+/// makes the room anew.
+#[derive(Debug)]
+struct Reserved(usize);
+
+impl Clone for Reserved {
+    fn clone(&self) -> Self {
+        Reserved(0)
     }
 }
 

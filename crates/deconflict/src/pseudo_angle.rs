@@ -257,11 +257,19 @@ impl Cones {
 
     /// Room for `additional` more arcs plus the spare entry, so that buffer sizes depend
     /// only on the largest k seen.
+    #[inline]
     pub fn reserve(&mut self, additional: usize) {
         let needed = self.len + additional + 1;
         if self.buf.len() < needed {
-            self.buf.resize(needed, SPARE);
+            self.grow(needed);
         }
+    }
+
+    /// The rare half of [`Cones::reserve`], out of line so the common check inlines.
+    #[cold]
+    #[inline(never)]
+    fn grow(&mut self, needed: usize) {
+        self.buf.resize(needed, SPARE);
     }
 
     #[inline(always)]

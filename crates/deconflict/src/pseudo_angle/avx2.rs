@@ -29,11 +29,11 @@ use core::arch::x86_64::{
     _mm256_min_pd, _mm256_movemask_pd, _mm256_mul_pd, _mm256_or_pd, _mm256_permute2f128_pd,
     _mm256_permute_pd, _mm256_set1_pd, _mm256_set_m128d, _mm256_set_pd, _mm256_setzero_pd,
     _mm256_sqrt_pd, _mm256_sub_pd, _mm256_unpackhi_pd, _mm256_unpacklo_pd, _mm256_xor_pd,
-    _mm_cvtsd_f64, _mm_set_pd, _mm_unpackhi_pd, _CMP_EQ_OQ, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LE_OQ,
-    _CMP_LT_OQ,
+    _mm_cvtsd_f64, _mm_cvttsd_si64, _mm_set_pd, _mm_unpackhi_pd, _CMP_EQ_OQ, _CMP_GE_OQ,
+    _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ,
 };
 
-use super::{cone_pass_scalar, Cones, Extreme, PseudoArc, Run, Running};
+use super::{cone_pass_scalar, select_f64, Cones, Extreme, PseudoArc, Run, Running};
 use crate::geometry::Vec2;
 use crate::sensing::Sensed;
 use crate::state::MAX_MAGNITUDE;
@@ -180,7 +180,7 @@ fn cone_pass_avx2<E>(
     // writes beyond the last arc (every lane is written; see below).
     cones.reserve(sensed.len() + LANES);
     let mut acc = Running::of(cones);
-    let mut extremes = LaneExtremes::of(&acc);
+    let mut extremes = LaneExtremes::empty();
     for base in (0..sensed.len()).step_by(LANES) {
         let count = (sensed.len() - base).min(LANES);
         let chunk: [&Sensed; LANES] =
@@ -247,7 +247,7 @@ fn cone_pass_avx2<E>(
             inside += cone_pass_scalar(cones, candidates, chunk_run, &mut |k| check(base + k))?;
             cones.reserve(sensed.len() - base + LANES);
             acc = Running::of(cones);
-            extremes = LaneExtremes::of(&acc);
+            extremes = LaneExtremes::empty();
             continue;
         }
         // `equal_speed_arc`, every lane computed, the candidates kept.
@@ -361,21 +361,18 @@ struct LaneExtremes {
 }
 
 impl LaneExtremes {
-    /// `acc`'s extremes in lane 0, nothing taken in the others.
+    /// Nothing taken in any lane: the extremes of the arcs before the pass stay in the
+    /// `Running` they came from, and [`LaneExtremes::reduce_into`] weighs them against the
+    /// lanes' (no index conversion on the way in).
     #[target_feature(enable = "avx2")]
     #[inline]
-    fn of(acc: &Running) -> Self {
-        let lane0 = |e: Extreme, empty: f64| {
-            (
-                _mm256_set_pd(empty, empty, empty, e.value),
-                _mm256_set_pd(0.0, 0.0, 0.0, e.index as f64),
-            )
-        };
+    fn empty() -> Self {
+        let none = |empty: f64| (_mm256_set1_pd(empty), _mm256_setzero_pd());
         LaneExtremes {
-            first: lane0(acc.first, f64::INFINITY),
-            last: lane0(acc.last, f64::NEG_INFINITY),
-            inner_lo: lane0(acc.inner_lo, f64::INFINITY),
-            inner_hi: lane0(acc.inner_hi, f64::NEG_INFINITY),
+            first: none(f64::INFINITY),
+            last: none(f64::NEG_INFINITY),
+            inner_lo: none(f64::INFINITY),
+            inner_hi: none(f64::NEG_INFINITY),
             near_full: _mm256_setzero_pd(),
         }
     }
@@ -414,15 +411,30 @@ impl LaneExtremes {
     }
 
     /// The lanes combined into `acc`: per extreme the best value, the lowest index among
-    /// equals (the first pushed, as the scalar pass keeps it). In registers, without
-    /// branches: which lane wins is a coin flip.
+    /// equals (the first pushed, as the scalar pass keeps it); `acc`'s own extremes come
+    /// from arcs pushed before any lane's, so they win ties. In registers and conditional
+    /// moves, without branches: which lane wins is a coin flip.
     #[target_feature(enable = "avx2")]
     #[inline]
     fn reduce_into(&self, acc: &mut Running) {
-        acc.first = reduce::<true>(self.first);
-        acc.last = reduce::<false>(self.last);
-        acc.inner_lo = reduce::<true>(self.inner_lo);
-        acc.inner_hi = reduce::<false>(self.inner_hi);
+        let lower = |before: Extreme, lanes: Extreme| {
+            let take = lanes.value < before.value;
+            Extreme {
+                value: select_f64(take, lanes.value, before.value),
+                index: core::hint::select_unpredictable(take, lanes.index, before.index),
+            }
+        };
+        let higher = |before: Extreme, lanes: Extreme| {
+            let take = lanes.value > before.value;
+            Extreme {
+                value: select_f64(take, lanes.value, before.value),
+                index: core::hint::select_unpredictable(take, lanes.index, before.index),
+            }
+        };
+        acc.first = lower(acc.first, reduce::<true>(self.first));
+        acc.last = higher(acc.last, reduce::<false>(self.last));
+        acc.inner_lo = lower(acc.inner_lo, reduce::<true>(self.inner_lo));
+        acc.inner_hi = higher(acc.inner_hi, reduce::<false>(self.inner_hi));
         acc.near_full |= _mm256_movemask_pd(self.near_full) != 0;
     }
 }
@@ -438,7 +450,9 @@ fn reduce<const LOWER: bool>((values, indices): (__m256d, __m256d)) -> Extreme {
     let index = fold_lanes::<true>(select(holders, indices, _mm256_set1_pd(f64::INFINITY)));
     Extreme {
         value: _mm_cvtsd_f64(_mm256_castpd256_pd128(value)),
-        index: _mm_cvtsd_f64(_mm256_castpd256_pd128(index)) as usize,
+        // Indices are whole numbers in [0, 2^53): the truncating conversion is exact, in
+        // one instruction where `as usize` would add the saturation checks.
+        index: _mm_cvttsd_si64(_mm256_castpd256_pd128(index)) as usize,
     }
 }
 
