@@ -9,12 +9,15 @@
 //! `every_cone_pass_kernel_gives_the_same_bits` (in `pseudo_angle.rs`) holds the two to that,
 //! and `hot_path_agrees_with_the_radian_reference` holds whole decisions to it.
 //!
-//! Only the common case runs in lanes: four neighbours, all plausible, every one that may
-//! have a cone in the equal-speed case (see `equal_speed_case`). A chunk with anything else
-//! in it — a value `Controller::decide` must name in an error, a stopped vehicle, unequal
-//! speeds, a pair inside d_sep — is handed to the scalar pass, which takes it in the same
-//! order, so arcs and extremes come out as one scalar pass over the whole list would give
-//! them. The last chunk of a list is padded with copies of its last neighbour, masked out.
+//! The arithmetic runs in lanes for every chunk of four plausible neighbours. The
+//! equal-speed case (see `equal_speed_case`) is the common one, and its arcs come from the
+//! lanes. A chunk that also holds a candidate outside it (a pair inside d_sep, unequal
+//! speeds, a stopped own vehicle) is then taken lane by lane in list order: the
+//! equal-speed lanes' arcs from the lanes, the others through the radian reference, as
+//! `Cones::push_candidates` takes them. A chunk holding a value that `Controller::decide`
+//! must name in an error goes to the scalar pass whole, which checks it in the same order.
+//! Either way, arcs and extremes come out as one scalar pass over the whole list would
+//! give them. The last chunk of a list is padded with copies of its last neighbour, masked out.
 //!
 //! # Safety
 //! The one `unsafe` operation is the call of [`cone_pass_avx2`], a `#[target_feature(enable
@@ -33,7 +36,9 @@ use core::arch::x86_64::{
     _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ,
 };
 
-use super::{cone_pass_scalar, select_f64, Cones, Extreme, PseudoArc, Run, Running};
+use super::{
+    cone_pass_scalar, push_reference_cone, select_f64, Cones, Extreme, PseudoArc, Run, Running,
+};
 use crate::geometry::Vec2;
 use crate::sensing::Sensed;
 use crate::state::MAX_MAGNITUDE;
@@ -235,8 +240,9 @@ fn cone_pass_avx2<E>(
             0
         };
         let candidate_bits = !(equal_bits & _mm256_movemask_pd(rejected)) & used;
-        if plausible_bits != used || candidate_bits & !equal_bits != 0 {
-            // Something only the scalar pass handles: the chunk goes there, in order.
+        if plausible_bits != used {
+            // A value that may need a named error: the chunk goes to the scalar pass, in
+            // order, which checks it where `cone_pass_scalar` would.
             extremes.reduce_into(&mut acc);
             acc.store(cones);
             let chunk_run = Run {
@@ -308,27 +314,94 @@ fn cone_pass_avx2<E>(
         let candidate = _mm256_andnot_pd(_mm256_and_pd(equal_speed, rejected), used_lanes);
         let exists = _mm256_and_pd(exists, candidate);
         let exists_bits = _mm256_movemask_pd(exists);
+        let reference_bits = candidate_bits & !equal_bits;
+        if reference_bits != 0 {
+            // A candidate outside the equal-speed case (inside d_sep, unequal speeds, a
+            // stopped own vehicle): see `mixed_chunk`.
+            extremes.reduce_into(&mut acc);
+            let arcs = chunk_arcs([start, end, lo_x, lo_y, hi_x, hi_y], first_index + base);
+            let chunk_run = Run {
+                sensed: &sensed[base..base + count],
+                first_index: first_index + base,
+                ..run
+            };
+            inside += mixed_chunk(
+                cones,
+                &mut acc,
+                chunk_run,
+                &arcs,
+                exists_bits,
+                reference_bits,
+            );
+            cones.reserve(sensed.len() - base + LANES);
+            extremes = LaneExtremes::empty();
+            continue;
+        }
         extremes.take(start, end, exists, exists_bits, acc.len);
-        let (start, end) = (lanes(start), lanes(end));
-        let (lo_x, lo_y, hi_x, hi_y) = (lanes(lo_x), lanes(lo_y), lanes(hi_x), lanes(hi_y));
+        let arcs = chunk_arcs([start, end, lo_x, lo_y, hi_x, hi_y], first_index + base);
         // Every lane's arc is written at the end of the list, which advances only past the
         // arcs that exist (a store, not a branch, per lane; padding lanes never exist).
-        for l in 0..LANES {
-            let source = first_index + base + l;
-            cones.buf[acc.len] = PseudoArc {
-                start: start[l],
-                end: end[l],
-                lo: Vec2::new(lo_x[l], lo_y[l]),
-                hi: Vec2::new(hi_x[l], hi_y[l]),
-                start_source: source,
-                end_source: source,
-            };
+        for (l, arc) in arcs.iter().enumerate() {
+            cones.buf[acc.len] = *arc;
             acc.len += (exists_bits >> l) as usize & 1;
         }
     }
     extremes.reduce_into(&mut acc);
     acc.store(cones);
     Ok(inside)
+}
+
+/// The four lanes' arcs, lane l the arc of neighbour `first_source + l`, from the vectors of
+/// start, end and the edges' x and y (`[start, end, lo_x, lo_y, hi_x, hi_y]`).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn chunk_arcs(vectors: [__m256d; 6], first_source: usize) -> [PseudoArc; LANES] {
+    let [start, end, lo_x, lo_y, hi_x, hi_y] = vectors;
+    let (start, end, lo_x, lo_y) = (lanes(start), lanes(end), lanes(lo_x), lanes(lo_y));
+    let (hi_x, hi_y) = (lanes(hi_x), lanes(hi_y));
+    core::array::from_fn(|l| PseudoArc {
+        start: start[l],
+        end: end[l],
+        lo: Vec2::new(lo_x[l], lo_y[l]),
+        hi: Vec2::new(hi_x[l], hi_y[l]),
+        start_source: first_source + l,
+        end_source: first_source + l,
+    })
+}
+
+/// A chunk of plausible neighbours whose candidates include some outside the equal-speed
+/// case (`reference_bits`: inside d_sep, unequal speeds, a stopped own vehicle), taken lane
+/// by lane in list order as `Cones::push_candidates` takes them: an equal-speed lane's arc
+/// from the lanes (`arcs`, the same bits as `equal_speed_arc`; it exists if its bit of
+/// `exists_bits` is set), any other candidate through the radian reference. `acc` holds
+/// the extremes of every arc before the chunk, and of every arc after it on return; the
+/// return is how many of the chunk are inside their d_sep. Out of line: worlds without
+/// such pairs never call it, and the common chunk keeps its registers.
+#[inline(never)]
+fn mixed_chunk(
+    cones: &mut Cones,
+    acc: &mut Running,
+    run: Run<'_>,
+    arcs: &[PseudoArc; LANES],
+    exists_bits: i32,
+    reference_bits: i32,
+) -> usize {
+    let mut inside = 0;
+    for (l, other) in run.sensed.iter().enumerate() {
+        if reference_bits >> l & 1 == 1 {
+            acc.store(cones);
+            let index = run.first_index + l;
+            inside += usize::from(push_reference_cone(run.own, other, index, cones));
+            cones.reserve(LANES);
+            *acc = Running::of(cones);
+        } else {
+            // A rejected lane does not exist: its write is a spare entry, as in the lanes.
+            let i = acc.len;
+            acc.take(arcs[l], exists_bits >> l & 1 == 1);
+            cones.buf[i] = arcs[l];
+        }
+    }
+    inside
 }
 
 /// Arc index offsets of the four lanes by which lanes hold an arc: entry `m`, lane `l` is
