@@ -340,11 +340,17 @@ fn cone_pass_avx2<E>(
         extremes.take(start, end, exists, exists_bits, acc.len);
         let arcs = chunk_arcs([start, end, lo_x, lo_y, hi_x, hi_y], first_index + base);
         // Every lane's arc is written at the end of the list, which advances only past the
-        // arcs that exist (a store, not a branch, per lane; padding lanes never exist).
+        // arcs that exist (a store, not a branch, per lane; padding lanes never exist). All
+        // four writes land in the four entries from the chunk's first (lane l writes at
+        // most l entries on), so one bounds check covers them, and `& (LANES - 1)`, which
+        // never changes the offset, lets the compiler see it.
+        let slots = &mut cones.buf[acc.len..acc.len + LANES];
+        let mut held = 0;
         for (l, arc) in arcs.iter().enumerate() {
-            cones.buf[acc.len] = *arc;
-            acc.len += (exists_bits >> l) as usize & 1;
+            slots[held & (LANES - 1)] = *arc;
+            held += (exists_bits >> l) as usize & 1;
         }
+        acc.len += held;
     }
     extremes.reduce_into(&mut acc);
     acc.store(cones);
