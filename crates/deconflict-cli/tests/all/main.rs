@@ -885,13 +885,27 @@ fn a_locked_output_directory_is_refused() {
         assert!(written.is_empty(), "{args:?} wrote {written:?}");
     }
     drop(lock);
-    let o = deconflict(&[
-        "run",
-        &scenario("head_on.toml"),
-        "--out",
-        s(&out),
-        "--no-plots",
-    ]);
+    // Another test of this binary that spawned a process while the lock was held shares
+    // the lock's descriptor in that child from fork until exec (where O_CLOEXEC closes it),
+    // so the directory can stay locked for that moment after `drop`: under load, long
+    // enough to refuse this run. Only that refusal is retried, for at most ten seconds.
+    let run = || {
+        deconflict(&[
+            "run",
+            &scenario("head_on.toml"),
+            "--out",
+            s(&out),
+            "--no-plots",
+        ])
+    };
+    let mut o = run();
+    for _ in 0..100 {
+        if o.status.success() || !stderr(&o).contains("another deconflict process") {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        o = run();
+    }
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
