@@ -6,6 +6,7 @@
 //! `VehicleStep`s and of the final metrics. Two builds that print the same lines computed
 //! the same bits. Run from the repository root.
 use std::hash::{DefaultHasher, Hash, Hasher};
+use std::io::Write;
 
 use deconflict_sim::{Registry, Scenario, SensorModel, SimError, VehicleStep, World};
 
@@ -133,8 +134,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         cases.push((format!("scale {n} {range:?} keep={keep} dt=0.5"), fast, 60));
     }
     pool.install(|| -> Result<(), SimError> {
+        let mut out = std::io::stdout().lock();
         for (name, world, steps) in cases {
-            println!("{:016x}  {name}", digest(world, steps)?);
+            let line = format!("{:016x}  {name}", digest(world, steps)?);
+            // A reader that has gone (`| head`) ends the listing, not a panic.
+            if writeln!(out, "{line}").is_err() {
+                break;
+            }
         }
         Ok(())
     })?;
