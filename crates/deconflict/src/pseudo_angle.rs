@@ -851,9 +851,12 @@ fn exit_gammas(
     };
     // The first pass reads the arcs in order; later passes only the arcs it left outside.
     // Without branches on whether an arc touches (a coin flip): each index is written at
-    // `kept`, which advances only for the arcs left outside.
-    outside.clear();
-    outside.resize(cones.len(), 0);
+    // `kept`, which advances only for the arcs left outside. `outside` only grows, so a
+    // call neither zeroes nor truncates it: its first `live` entries are the arcs outside.
+    if outside.len() < cones.len() {
+        outside.resize(cones.len(), 0);
+    }
+    let mut live = cones.len();
     for pass in 0..MAX_PASSES {
         let (lo_before, hi_before) = (lo.bits, hi.bits);
         let mut kept = 0;
@@ -864,14 +867,14 @@ fn exit_gammas(
                 kept += usize::from(out);
             }
         } else {
-            for k in 0..outside.len() {
+            for k in 0..live {
                 let i = outside[k] as usize;
                 let out = !absorb(&mut lo, &mut hi, i);
                 outside[kept] = i as u32;
                 kept += usize::from(out);
             }
         }
-        outside.truncate(kept);
+        live = kept;
         let (lo, hi) = (lo.extreme(), hi.extreme());
         let full_circle = hi.value - lo.value >= 4.0 - MERGE_TOLERANCE;
         if full_circle || (lo.value.to_bits() == lo_before && hi.value.to_bits() == hi_before) {
@@ -879,7 +882,7 @@ fn exit_gammas(
             // the smallest start, the gap beyond the right exit at the largest end.
             let mut beyond_left = Extreme::lowest_start();
             let mut beyond_right = Extreme::highest_end();
-            for &i in outside.iter() {
+            for &i in &outside[..live] {
                 let i = i as usize;
                 beyond_left.take_lower(cones[i].start, i, true);
                 beyond_right.take_higher(cones[i].end, i, true);
