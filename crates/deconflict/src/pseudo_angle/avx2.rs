@@ -36,9 +36,7 @@ use core::arch::x86_64::{
     _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ,
 };
 
-use super::{
-    cone_pass_scalar, push_reference_cone, select_f64, Cones, Extreme, PseudoArc, Run, Running,
-};
+use super::{cone_pass_scalar, push_reference_cone, Cones, Extreme, PseudoArc, Run, Running};
 use crate::geometry::Vec2;
 use crate::sensing::Sensed;
 use crate::state::MAX_MAGNITUDE;
@@ -496,24 +494,17 @@ impl LaneExtremes {
     #[target_feature(enable = "avx2")]
     #[inline]
     fn reduce_into(&self, acc: &mut Running) {
-        let lower = |before: Extreme, lanes: Extreme| {
-            let take = lanes.value < before.value;
-            Extreme {
-                value: select_f64(take, lanes.value, before.value),
-                index: core::hint::select_unpredictable(take, lanes.index, before.index),
-            }
-        };
-        let higher = |before: Extreme, lanes: Extreme| {
-            let take = lanes.value > before.value;
-            Extreme {
-                value: select_f64(take, lanes.value, before.value),
-                index: core::hint::select_unpredictable(take, lanes.index, before.index),
-            }
-        };
-        acc.first = lower(acc.first, reduce::<true>(self.first));
-        acc.last = higher(acc.last, reduce::<false>(self.last));
-        acc.inner_lo = lower(acc.inner_lo, reduce::<true>(self.inner_lo));
-        acc.inner_hi = higher(acc.inner_hi, reduce::<false>(self.inner_hi));
+        let (first, last) = (reduce::<true>(self.first), reduce::<false>(self.last));
+        let (inner_lo, inner_hi) = (
+            reduce::<true>(self.inner_lo),
+            reduce::<false>(self.inner_hi),
+        );
+        acc.first.take_lower(first.value, first.index, true);
+        acc.last.take_higher(last.value, last.index, true);
+        acc.inner_lo
+            .take_lower(inner_lo.value, inner_lo.index, true);
+        acc.inner_hi
+            .take_higher(inner_hi.value, inner_hi.index, true);
         acc.near_full |= _mm256_movemask_pd(self.near_full) != 0;
     }
 }
