@@ -118,8 +118,8 @@ impl Controller {
 
     /// Which implementation of the cone pass (eqs. (21)–(23) for every sensed vehicle)
     /// this controller runs on this CPU: `"avx2"` (four neighbours per instruction, where
-    /// run-time detection on x86-64 finds AVX2) or `"scalar"`. All give the same arcs bit for bit, so the choice changes speed, never a
-    /// decision.
+    /// run-time detection on x86-64 finds AVX2) or `"scalar"`. All give the same arcs bit
+    /// for bit, so the choice changes speed, never a decision.
     pub fn cone_pass(&self) -> &'static str {
         self.kernel.name()
     }

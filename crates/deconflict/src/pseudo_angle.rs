@@ -875,9 +875,10 @@ fn exit_gammas(
             }
         }
         live = kept;
+        let unchanged = lo.bits == lo_before && hi.bits == hi_before;
         let (lo, hi) = (lo.extreme(), hi.extreme());
         let full_circle = hi.value - lo.value >= 4.0 - MERGE_TOLERANCE;
-        if full_circle || (lo.value.to_bits() == lo_before && hi.value.to_bits() == hi_before) {
+        if full_circle || unchanged {
             // The arcs left outside, in input order: the gap beyond the left exit ends at
             // the smallest start, the gap beyond the right exit at the largest end.
             let mut beyond_left = Extreme::lowest_start();
@@ -1048,6 +1049,7 @@ pub(crate) fn tagged(arc: &PseudoArc, own_heading: f64) -> TaggedArc {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{Controller, Params};
     use proptest::prelude::*;
 
     /// An arc from a start pseudo-angle and a pseudo-width, with edge vectors of those
@@ -1128,12 +1130,14 @@ mod tests {
     fn cone_pass_kernels_run_here() {
         let kernels = Kernel::available();
         println!("cone pass kernels here: {kernels:?}");
-        assert_eq!(kernels.last(), Some(&Kernel::Scalar));
-        assert_eq!(Kernel::best(), kernels[0]);
+        // A controller runs the widest kernel the CPU has, and can be held to the scalar one.
+        let controller = Controller::new(Params::default()).unwrap();
         #[cfg(target_arch = "x86_64")]
-        {
-            assert_eq!(kernels.contains(&Kernel::Avx2), avx2::available());
-        }
+        assert_eq!(
+            controller.cone_pass() == "avx2",
+            std::is_x86_feature_detected!("avx2")
+        );
+        assert_eq!(controller.with_scalar_cone_pass().cone_pass(), "scalar");
     }
 
     proptest! {
@@ -1197,9 +1201,9 @@ mod tests {
         /// pushes the same arcs, bit for bit and in the same order, with the same running
         /// extremes, separation count and first error, on lists that start after arcs of an
         /// earlier run (as the controller's second run does) and that hold implausible
-        /// values (NaN, ∞, a negative speed) or copies of a neighbour. On a CPU without the vector extensions only the
-        /// scalar pass runs and this test checks nothing: `cone_pass_kernels_run_here` says
-        /// which kernels ran.
+        /// values (NaN, ∞, a negative speed) or copies of a neighbour. On a CPU without the
+        /// vector extensions only the scalar pass runs and this test checks nothing:
+        /// `cone_pass_kernels_run_here` says which kernels ran.
         #[test]
         fn every_cone_pass_kernel_gives_the_same_bits(
             heading in -10.0..10.0f64,

@@ -101,10 +101,7 @@ fn gather(chunk: &[&Sensed; LANES], field: impl Fn(&Sensed) -> f64) -> __m256d {
 /// per vehicle and a transpose, where [`gather`] would load each field alone.
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn gather_pair(
-    chunk: &[&Sensed; LANES],
-    field: impl Fn(&Sensed) -> Vec2,
-) -> (__m256d, __m256d) {
+fn gather_pair(chunk: &[&Sensed; LANES], field: impl Fn(&Sensed) -> Vec2) -> (__m256d, __m256d) {
     let pair = |l: usize| {
         let v = field(chunk[l]);
         _mm_set_pd(v.y, v.x)
@@ -184,6 +181,12 @@ fn cone_pass_avx2<E>(
     cones.reserve(sensed.len() + LANES);
     let mut acc = Running::of(cones);
     let mut extremes = LaneExtremes::empty();
+    // A chunk as a run of its own, for the two slow paths (built only there).
+    let chunk_run = |base: usize, count: usize| Run {
+        sensed: &sensed[base..base + count],
+        first_index: first_index + base,
+        ..run
+    };
     for base in (0..sensed.len()).step_by(LANES) {
         let count = (sensed.len() - base).min(LANES);
         let chunk: [&Sensed; LANES] =
@@ -243,12 +246,8 @@ fn cone_pass_avx2<E>(
             // order, which checks it where `cone_pass_scalar` would.
             extremes.reduce_into(&mut acc);
             acc.store(cones);
-            let chunk_run = Run {
-                sensed: &sensed[base..base + count],
-                first_index: first_index + base,
-                ..run
-            };
-            inside += cone_pass_scalar(cones, candidates, chunk_run, &mut |k| check(base + k))?;
+            let chunk = chunk_run(base, count);
+            inside += cone_pass_scalar(cones, candidates, chunk, &mut |k| check(base + k))?;
             cones.reserve(sensed.len() - base + LANES);
             acc = Running::of(cones);
             extremes = LaneExtremes::empty();
@@ -318,19 +317,16 @@ fn cone_pass_avx2<E>(
             // stopped own vehicle): see `mixed_chunk`.
             extremes.reduce_into(&mut acc);
             let arcs = chunk_arcs([start, end, lo_x, lo_y, hi_x, hi_y], first_index + base);
-            let chunk_run = Run {
-                sensed: &sensed[base..base + count],
-                first_index: first_index + base,
-                ..run
-            };
             inside += mixed_chunk(
                 cones,
                 &mut acc,
-                chunk_run,
+                chunk_run(base, count),
                 &arcs,
                 exists_bits,
                 reference_bits,
             );
+            // `reserve` counts from the stored length: store the arcs taken since.
+            acc.store(cones);
             cones.reserve(sensed.len() - base + LANES);
             extremes = LaneExtremes::empty();
             continue;
