@@ -10,8 +10,11 @@ executions divided by the function's calls (executions of its first instruction)
 Instructions that run the same number of times per call are one loop body (or straight
 code, at 1.00), so the summary groups them by that number: how many instructions each
 group has, how many it executes per call, and their kinds (vector arithmetic, compares,
-logic, blends, and the rest: loads, stores, shuffles, spills, scalar code). `--list` also
-prints every executed instruction. Counts are instructions, not time; they do not depend on
+logic, blends, and the rest: loads, stores, shuffles, spills, scalar code). `--other` splits
+the rest into spills and reloads (an operand on the stack pointer), broadcasts, shuffles,
+other memory moves (loads and stores of vector or scalar registers) and scalar code
+(integer arithmetic, addressing, branches, conditional moves). `--list` also prints every
+executed instruction. Counts are instructions, not time; they do not depend on
 the machine's load. Needs valgrind and objdump (binutils).
 
 The figures of docs/performance.md (a‴) come from:
@@ -33,6 +36,25 @@ KINDS = [
     ("logic", r"^v?(and|andn|or|xor)p[sd]$"),
     ("blend", r"^v?blendv?pd$"),
 ]
+# `--other`: the rest by what it does, tested in this order.
+OTHER = [
+    ("spill", None),  # any instruction with a stack-pointer operand
+    ("broadcast", r"^vp?broadcast"),
+    ("shuffle", r"^vp?(unpck|unpckl|unpckh|punpck|insert|extract|perm|shuf)|^vmovddup$"),
+    ("memory", None),  # any other move with a memory operand
+    ("scalar", None),  # the rest
+]
+
+
+def other_kind(mnemonic, operands):
+    if "(%rsp" in operands:
+        return "spill"
+    for name, pattern in OTHER[1:3]:
+        if re.match(pattern, mnemonic):
+            return name
+    if "mov" in mnemonic and "(" in operands:
+        return "memory"
+    return "scalar"
 
 
 def kind(mnemonic):
@@ -45,6 +67,8 @@ def kind(mnemonic):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--list", action="store_true", help="print every executed instruction")
+    parser.add_argument("--other", action="store_true",
+                        help="split the 'other' column: spill, broadcast, shuffle, memory, scalar")
     parser.add_argument("function")
     parser.add_argument("command", nargs=argparse.REMAINDER)
     args = parser.parse_args()
@@ -93,22 +117,25 @@ def main():
             continue
         per_call = cost[int(match.group(1), 16)] / calls
         mnemonic = match.group(2)
-        groups[round(per_call, 2)][kind(mnemonic)] += 1
+        k = kind(mnemonic)
+        if k == "other" and args.other:
+            k = other_kind(mnemonic, match.group(3))
+        groups[round(per_call, 2)][k] += 1
         listing.append(f"{per_call:9.2f}  {mnemonic}{match.group(3)}")
     if args.list:
         print("\n".join(listing))
     total = sum(cost.values()) / calls
     print(f"{args.function}: {calls} calls, {total:.1f} instructions per call")
-    print("| runs per call | instructions | executed per call | " +
-          " | ".join(k for k, _ in KINDS) + " | other |")
-    print("|---:|---:|---:|" + "---:|" * (len(KINDS) + 1))
+    columns = [k for k, _ in KINDS] + ([k for k, _ in OTHER] if args.other else ["other"])
+    print("| runs per call | instructions | executed per call | " + " | ".join(columns) + " |")
+    print("|---:|---:|---:|" + "---:|" * len(columns))
     for runs in sorted(groups, reverse=True):
         kinds = groups[runs]
         count = sum(kinds.values())
         if runs * count < 0.01 * total:
             continue
         print(f"| {runs:.2f} | {count} | {runs * count:.1f} | " +
-              " | ".join(str(kinds[k]) for k, _ in KINDS) + f" | {kinds['other']} |")
+              " | ".join(str(kinds[k]) for k in columns) + " |")
     print("(groups under 1 % of the call's instructions left out)")
 
 
