@@ -255,6 +255,13 @@ struct Worker {
     close: Vec<ClosePair>,
 }
 
+/// The separation of vehicles i and j: `pair_d_sep`, the one every pair has when all radii
+/// are equal (r + r, the same bits as r_i + r_j), else r_i + r_j.
+#[inline]
+fn pair_separation(pair_d_sep: Option<f64>, vehicles: &[Vehicle], i: usize, j: usize) -> f64 {
+    pair_d_sep.unwrap_or_else(|| vehicles[i].radius + vehicles[j].radius)
+}
+
 /// A sensed pair (i, j > i), inside its separation or not, that the coming step may bring
 /// inside its separation or below the closest approach so far: within `max(d_sep, closest
 /// so far) + (v_i + v_j) Δt` at the start of the step (no pair moves more than that apart or
@@ -373,6 +380,9 @@ impl StepContext<'_> {
             w.sensed.clear();
             let (headings, vehicles) = (self.headings, self.vehicles);
             for part in [below, above] {
+                // The separation decided once per list, not per pair: a loop for each case,
+                // written out (one generic helper for both measured 13 more instructions per
+                // vehicle and step, `scripts/step-ir.sh 100000 no-control`).
                 match self.pair_d_sep {
                     Some(d_sep) => w.sensed.extend(part.iter().map(|&j| {
                         let j = j as usize;
@@ -393,10 +403,7 @@ impl StepContext<'_> {
             // Imperfect sensing: the sensor's picture and the navigation estimate.
             Some((sensor, snapshot, grid)) => {
                 w.sensed.clear();
-                let d_sep = |j: usize| match self.pair_d_sep {
-                    Some(d) => d,
-                    None => vehicle.radius + self.vehicles[j].radius,
-                };
+                let d_sep = |j: usize| pair_separation(self.pair_d_sep, self.vehicles, i, j);
                 perceive(
                     sensor,
                     self.step,
@@ -806,7 +813,6 @@ impl World {
     /// set.
     fn sense_all(&mut self) {
         let n = self.states.len();
-        let params = self.settings.params;
         // Every vehicle's e(ψ), in vehicle order (sequential memory, parallel): one sin_cos
         // per vehicle rather than one per pair; meanwhile, the grid rebuild on another
         // thread.
@@ -835,8 +841,7 @@ impl World {
         // All-to-all with equal radii: the one list everyone senses, every pair's d_sep set
         // here (the same bits as `Sensed::new(state, d_sep)`).
         self.sensed.clear();
-        if self.shares_one_list() {
-            let d_sep = self.pair_d_sep.unwrap_or(params.d_sep);
+        if let Some(d_sep) = self.shared_d_sep() {
             self.sensed.extend(
                 self.states
                     .iter()
@@ -846,9 +851,11 @@ impl World {
         }
     }
 
-    /// Every vehicle senses the same list (all-to-all, equal radii).
-    fn shares_one_list(&self) -> bool {
-        self.settings.sensing_range.is_none() && self.pair_d_sep.is_some()
+    /// The separation of every pair when every vehicle senses the same list (all-to-all,
+    /// equal radii); `None` otherwise.
+    fn shared_d_sep(&self) -> Option<f64> {
+        self.pair_d_sep
+            .filter(|_| self.settings.sensing_range.is_none())
     }
 
     /// Each vehicle's command and pair observations, in parallel work items.
@@ -859,7 +866,7 @@ impl World {
             states: &self.states,
             headings: &self.headings,
             sensed: &self.sensed,
-            shared: self.shares_one_list(),
+            shared: self.shared_d_sep().is_some(),
             vehicles: &self.vehicles,
             grid: &self.grid,
             policy: &*self.policy,
@@ -967,7 +974,7 @@ impl World {
         // neighbour pass computed them (the same operations on the same bits).
         let separation = |c: &ClosePair| -> (f64, bool) {
             let (i, j) = (c.i as usize, c.j as usize);
-            let d_sep = pair_d_sep.unwrap_or(vehicles[i].radius + vehicles[j].radius);
+            let d_sep = pair_separation(pair_d_sep, vehicles, i, j);
             let r = states[j].position - states[i].position;
             (d_sep, r.length_squared() < d_sep * d_sep)
         };

@@ -196,8 +196,8 @@ impl Controller {
         )
     }
 
-    /// Room for the most arcs k neighbours can give (4 each, see `Cone`), so that buffer
-    /// sizes depend only on the largest k seen, not on the geometry of each call.
+    /// Room for the arcs of `k` sensed vehicles; the buffers grow only past the largest k
+    /// seen ([`Controller::grow`]).
     fn reserve(&mut self, k: usize) {
         if k > self.reserved.0 {
             self.grow(k);

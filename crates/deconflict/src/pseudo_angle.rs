@@ -1123,6 +1123,27 @@ mod tests {
             .collect()
     }
 
+    /// Everything a cone pass leaves in `cones`, as bits (so that −0.0 ≠ 0.0 and NaNs
+    /// compare): each arc's pseudo-angles, edges and sources in order, the four running
+    /// extremes with their indices, and the near-full flag.
+    #[allow(clippy::type_complexity)]
+    fn fingerprint(c: &Cones) -> (Vec<([u64; 6], usize, usize)>, [(u64, usize); 4], bool) {
+        let arcs = c
+            .arcs()
+            .iter()
+            .map(|a| {
+                (
+                    [a.start, a.end, a.lo.x, a.lo.y, a.hi.x, a.hi.y].map(f64::to_bits),
+                    a.start_source,
+                    a.end_source,
+                )
+            })
+            .collect();
+        let extremes =
+            [c.first, c.last, c.inner_lo, c.inner_hi].map(|e| (e.value.to_bits(), e.index));
+        (arcs, extremes, c.near_full)
+    }
+
     /// Which cone-pass kernels this machine runs (and so what
     /// `every_cone_pass_kernel_gives_the_same_bits` compares): printed, and on x86-64 the
     /// detection agrees with `Kernel::name`.
@@ -1177,24 +1198,7 @@ mod tests {
                 }
             }
             prop_assert_eq!(inside_a, inside_b);
-            let bits = |c: &Cones| {
-                c.arcs()
-                    .iter()
-                    .map(|a| {
-                        (
-                            [a.start, a.end, a.lo.x, a.lo.y, a.hi.x, a.hi.y].map(f64::to_bits),
-                            a.start_source,
-                            a.end_source,
-                        )
-                    })
-                    .collect::<Vec<_>>()
-            };
-            prop_assert_eq!(bits(&branching), bits(&branch_free));
-            let extremes = |c: &Cones| {
-                [c.first, c.last, c.inner_lo, c.inner_hi].map(|e| (e.value.to_bits(), e.index))
-            };
-            prop_assert_eq!(extremes(&branching), extremes(&branch_free));
-            prop_assert_eq!(branching.near_full, branch_free.near_full);
+            prop_assert_eq!(fingerprint(&branching), fingerprint(&branch_free));
         }
 
         /// Every kernel of the cone pass this CPU runs (AVX2 and the scalar pass)
@@ -1243,20 +1247,7 @@ mod tests {
                     &mut check);
                 let second = cone_pass(kernel, &mut cones, &mut candidates,
                     run(&others, earlier.len()), &mut check);
-                let arcs = cones
-                    .arcs()
-                    .iter()
-                    .map(|a| {
-                        (
-                            [a.start, a.end, a.lo.x, a.lo.y, a.hi.x, a.hi.y].map(f64::to_bits),
-                            a.start_source,
-                            a.end_source,
-                        )
-                    })
-                    .collect::<Vec<_>>();
-                let extremes = [cones.first, cones.last, cones.inner_lo, cones.inner_hi]
-                    .map(|e| (e.value.to_bits(), e.index));
-                (first, second, arcs, extremes, cones.near_full)
+                (first, second, fingerprint(&cones))
             };
             let scalar = run(Kernel::Scalar);
             for kernel in Kernel::available() {
@@ -1265,8 +1256,6 @@ mod tests {
                 prop_assert_eq!(&vector.1, &scalar.1, "{:?}", kernel);
                 if vector.1.is_ok() {
                     prop_assert_eq!(&vector.2, &scalar.2, "{:?}", kernel);
-                    prop_assert_eq!(vector.3, scalar.3, "{:?}", kernel);
-                    prop_assert_eq!(vector.4, scalar.4, "{:?}", kernel);
                 }
             }
         }

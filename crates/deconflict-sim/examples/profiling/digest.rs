@@ -136,9 +136,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     pool.install(|| -> Result<(), SimError> {
         let mut out = std::io::stdout().lock();
         for (name, world, steps) in cases {
-            let line = format!("{:016x}  {name}", digest(world, steps)?);
+            let hash = digest(world, steps)?;
             // A reader that has gone (`| head`) ends the listing, not a panic.
-            if writeln!(out, "{line}").is_err() {
+            if writeln!(out, "{hash:016x}  {name}").is_err() {
                 break;
             }
         }
